@@ -1,0 +1,353 @@
+//! Stage 5, emit: the generated module, one straight-line function per term.
+//!
+//! Output is deterministic: statement order is arena order, which depends only on the
+//! declaration. Paths into the runtime are absolute (`::gpme::runtime`), so the expansion works
+//! wherever the facade crate is a dependency.
+
+use crate::dynamics::{Equations, MassAlgorithm};
+use crate::emit::{Ops, Program};
+use crate::expr::{Id, SymKind};
+use crate::model::{Convention, JointKind, Model};
+use proc_macro2::{Literal, TokenStream};
+use quote::{format_ident, quote};
+
+/// One generated function: its outputs (Rust place, printed name, node).
+struct Function {
+    name: &'static str,
+    outputs: Vec<(TokenStream, String, Id)>,
+}
+
+fn sym_tokens(kind: &SymKind) -> TokenStream {
+    match kind {
+        SymKind::Coord(i) => quote! { q[#i] },
+        SymKind::Vel(i) => quote! { qd[#i] },
+        SymKind::Acc(i) => quote! { qdd[#i] },
+        SymKind::Param(name) => {
+            let f = format_ident!("{}", name);
+            quote! { p.#f }
+        }
+        SymKind::Time => quote! { t },
+    }
+}
+
+/// The body of a function: `let`s, then assignments to the outputs.
+fn body(eq: &Equations, f: &Function) -> (TokenStream, Ops, String, String) {
+    let roots: Vec<Id> = f.outputs.iter().map(|o| o.2).collect();
+    let prog = Program::new(&eq.arena, &roots);
+    let lets = prog.rust_lets(&eq.arena, &sym_tokens);
+    let assigns = f.outputs.iter().map(|(place, _, id)| {
+        let v = prog.rust_operand(&eq.arena, *id, &sym_tokens);
+        quote! { #place = #v; }
+    });
+    let named: Vec<(String, Id)> = f.outputs.iter().map(|o| (o.1.clone(), o.2)).collect();
+    let text = prog.text(&eq.arena, &named);
+    let latex = prog.latex(&eq.arena, &named);
+    (quote! { #lets #(#assigns)* }, prog.ops(), text, latex)
+}
+
+fn functions(eq: &Equations, model: &Model) -> Vec<Function> {
+    let n = eq.n;
+    let mut fs = Vec::new();
+    let mut transforms = Vec::new();
+    for (l, t) in eq.transforms.iter().enumerate() {
+        for r in 0..3 {
+            for c in 0..4 {
+                let id = if c < 3 { t.r[r][c] } else { t.p[r] };
+                transforms.push((quote! { out[#l][#r][#c] }, format!("T{}[{r}][{c}]", l + 1), id));
+            }
+        }
+    }
+    fs.push(Function { name: "transforms", outputs: transforms });
+    let mass: Vec<_> = (0..n)
+        .flat_map(|i| (0..n).map(move |j| (i, j)))
+        .map(|(i, j)| (quote! { out[#i][#j] }, format!("M[{i}][{j}]"), eq.mass[i][j]))
+        .collect();
+    fs.push(Function { name: "mass_matrix", outputs: mass.clone() });
+    let vector = |name: &str, v: &[Id]| -> Vec<(TokenStream, String, Id)> {
+        v.iter().enumerate().map(|(i, &id)| (quote! { out[#i] }, format!("{name}[{i}]"), id)).collect()
+    };
+    fs.push(Function { name: "coriolis", outputs: vector("h", &eq.coriolis) });
+    fs.push(Function { name: "gravity", outputs: vector("g", &eq.gravity) });
+    let mut terms = Vec::new();
+    for (i, j) in (0..n).flat_map(|i| (0..n).map(move |j| (i, j))) {
+        terms.push((quote! { out.mass[#i][#j] }, format!("M[{i}][{j}]"), eq.mass[i][j]));
+    }
+    for i in 0..n {
+        terms.push((quote! { out.coriolis[#i] }, format!("h[{i}]"), eq.coriolis[i]));
+    }
+    for i in 0..n {
+        terms.push((quote! { out.gravity[#i] }, format!("g[{i}]"), eq.gravity[i]));
+    }
+    let m = eq.phi.len();
+    for k in 0..m {
+        for i in 0..n {
+            terms.push((quote! { out.a[#k][#i] }, format!("A[{k}][{i}]"), eq.a[k][i]));
+        }
+    }
+    for k in 0..m {
+        terms.push((quote! { out.b[#k] }, format!("b[{k}]"), eq.b[k]));
+    }
+    fs.push(Function { name: "terms", outputs: terms });
+    fs.push(Function { name: "constraints", outputs: vector("Phi", &eq.phi) });
+    let mut jac = Vec::new();
+    for k in 0..m {
+        for i in 0..n {
+            jac.push((quote! { a[#k][#i] }, format!("A[{k}][{i}]"), eq.a[k][i]));
+        }
+        jac.push((quote! { phi_t[#k] }, format!("Phi_t[{k}]"), eq.phi_t[k]));
+    }
+    fs.push(Function { name: "constraint_jacobian", outputs: jac });
+    fs.push(Function { name: "constraint_bias", outputs: vector("b", &eq.b) });
+    for (k, p) in eq.points.iter().enumerate() {
+        let name = model.points[k].name.to_string();
+        let mut outs = Vec::new();
+        for r in 0..3 {
+            outs.push((quote! { out.position[#r] }, format!("{name}.r[{r}]"), p.position[r]));
+        }
+        for r in 0..3 {
+            for i in 0..n {
+                outs.push((quote! { out.jacobian[#r][#i] }, format!("{name}.C[{r}][{i}]"), p.jacobian[i][r]));
+            }
+        }
+        for r in 0..3 {
+            outs.push((quote! { out.drift[#r] }, format!("{name}.d[{r}]"), p.drift[r]));
+        }
+        fs.push(Function { name: Box::leak(format!("point_{name}").into_boxed_str()), outputs: outs });
+    }
+    fs.push(Function { name: "kinetic_energy", outputs: vec![(quote! { out }, "E_k".into(), eq.kinetic)] });
+    fs.push(Function { name: "potential_energy", outputs: vec![(quote! { out }, "E_p".into(), eq.potential)] });
+    fs.push(Function { name: "inverse_dynamics", outputs: vector("tau", &eq.torques) });
+    let mut wr = Vec::new();
+    for (i, w) in eq.wrenches.iter().enumerate() {
+        for r in 0..3 {
+            wr.push((quote! { out[#i].force[#r] }, format!("f{}[{r}]", i + 1), w.force[r]));
+        }
+        for r in 0..3 {
+            wr.push((quote! { out[#i].moment[#r] }, format!("n{}[{r}]", i + 1), w.moment[r]));
+        }
+    }
+    fs.push(Function { name: "joint_wrenches", outputs: wr });
+    fs
+}
+
+/// Everything `gpme_model!` emits for a validated model.
+pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
+    let n = eq.n;
+    let m = eq.phi.len();
+    let name = &model.name;
+    let vis = &model.vis;
+    let attrs = &model.attrs;
+    let name_str = name.to_string();
+
+    let mut fn_items = Vec::new();
+    let mut ops_items = Vec::new();
+    let mut text = String::new();
+    let mut latex = String::new();
+    for f in functions(eq, model) {
+        let (b, ops, t, l) = body(eq, &f);
+        let ident = format_ident!("{}", f.name);
+        let (adds, muls, divs, calls) = (ops.adds, ops.muls, ops.divs, ops.calls);
+        let fname = f.name;
+        ops_items.push(quote! {
+            (#fname, ::gpme::runtime::OpCounts { adds: #adds, muls: #muls, divs: #divs, calls: #calls })
+        });
+        text.push_str(&format!("## {fname} ({adds} adds, {muls} muls, {divs} divs, {calls} calls)\n{t}\n"));
+        latex.push_str(&format!("% {fname}\n\\begin{{aligned}}\n{l}\\end{{aligned}}\n\n"));
+        let sig = match f.name {
+            "transforms" => quote! { (p: &Params, q: &[f64; N], out: &mut [[[f64; 4]; 4]; N]) },
+            "mass_matrix" => quote! { (p: &Params, q: &[f64; N], out: &mut [[f64; N]; N]) },
+            "coriolis" => quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], out: &mut [f64; N]) },
+            "gravity" => quote! { (p: &Params, q: &[f64; N], out: &mut [f64; N]) },
+            "terms" => quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, out: &mut ::gpme::runtime::Terms<N, M>) },
+            "constraints" => quote! { (p: &Params, q: &[f64; N], t: f64, out: &mut [f64; M]) },
+            "constraint_jacobian" => quote! { (p: &Params, q: &[f64; N], t: f64, a: &mut [[f64; N]; M], phi_t: &mut [f64; M]) },
+            "constraint_bias" => quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, out: &mut [f64; M]) },
+            "kinetic_energy" => quote! { (p: &Params, q: &[f64; N], qd: &[f64; N]) -> f64 },
+            "potential_energy" => quote! { (p: &Params, q: &[f64; N]) -> f64 },
+            "inverse_dynamics" => quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], out: &mut [f64; N]) },
+            "joint_wrenches" => quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], out: &mut [::gpme::runtime::Wrench; N]) },
+            _ => quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], out: &mut ::gpme::runtime::PointKinematics<N>) },
+        };
+        let is_scalar = matches!(f.name, "kinetic_energy" | "potential_energy");
+        let doc = format!("Generated `{}`: {} operations after CSE.", f.name, ops.total());
+        let item = if is_scalar {
+            quote! {
+                #[doc = #doc]
+                #[allow(unused_variables, unused_mut, clippy::all)]
+                pub fn #ident #sig { let mut out = 0.0f64; #b out }
+            }
+        } else {
+            quote! {
+                #[doc = #doc]
+                #[allow(unused_variables, clippy::all)]
+                pub fn #ident #sig { #b }
+            }
+        };
+        fn_items.push(item);
+    }
+
+    let params = &model.params;
+    let pnames: Vec<_> = params.iter().map(|p| &p.name).collect();
+    let pdefaults: Vec<Literal> = params.iter().map(|p| Literal::f64_suffixed(p.default)).collect();
+    let pstrs: Vec<String> = params.iter().map(|p| p.name.to_string()).collect();
+    let coords: Vec<String> = model.coords.iter().map(|c| c.to_string()).collect();
+    let joints = model.links.iter().map(|l| match l.kind {
+        JointKind::Revolute => quote! { ::gpme::runtime::JointKind::Revolute },
+        JointKind::Prismatic => quote! { ::gpme::runtime::JointKind::Prismatic },
+    });
+    let point_names: Vec<String> = model.points.iter().map(|p| p.name.to_string()).collect();
+    let point_links: Vec<usize> = model.points.iter().map(|p| p.link).collect();
+    let point_fns: Vec<_> = model.points.iter().map(|p| format_ident!("point_{}", p.name)).collect();
+    let point_idx: Vec<usize> = (0..model.points.len()).collect();
+    let cnames: Vec<String> = model.constraints.iter().map(|c| c.name.to_string()).collect();
+    let indep = &model.independent;
+    let dep = &model.dependent;
+    let tip_point = tip_point(model);
+    let tip_info = match tip_point {
+        Some(k) => quote! { Some(#k) },
+        None => quote! { None },
+    };
+    let tip_body = match tip_point {
+        Some(k) => {
+            let f = &point_fns[k];
+            quote! { #f(p, q, qd, out) }
+        }
+        None => quote! { last_frame_origin(p, q, qd, out) },
+    };
+    let convention = match model.convention {
+        Convention::Standard => "standard",
+        Convention::Modified => "modified",
+    };
+    let mass_alg = match eq.mass_algorithm {
+        MassAlgorithm::CompositeRigidBody => "composite rigid body",
+        MassAlgorithm::NewtonEulerColumns => "Newton-Euler columns",
+    };
+    let last_origin = last_frame_origin(eq);
+    let params_doc = format!("Parameters of `{name_str}` (defaults as declared); all other constants are folded into the code.");
+
+    quote! {
+        #(#attrs)*
+        #[allow(non_snake_case, clippy::all)]
+        #vis mod #name {
+            /// Number of generalised coordinates.
+            pub const N: usize = #n;
+            /// Number of programmed constraints.
+            pub const M: usize = #m;
+
+            #[doc = #params_doc]
+            #[derive(Clone, Copy, Debug, PartialEq)]
+            pub struct Params { #(pub #pnames: f64,)* }
+
+            impl ::core::default::Default for Params {
+                fn default() -> Self { Params { #(#pnames: #pdefaults,)* } }
+            }
+
+            /// The model: its parameters, and through [`::gpme::runtime::Model`] its dynamics.
+            #[derive(Clone, Copy, Debug, Default, PartialEq)]
+            pub struct Model { pub params: Params }
+
+            /// Static description, operation counts and equations of this model.
+            pub static INFO: ::gpme::runtime::ModelInfo = ::gpme::runtime::ModelInfo {
+                name: #name_str,
+                convention: #convention,
+                coordinates: &[#(#coords),*],
+                joints: &[#(#joints),*],
+                params: &[#(::gpme::runtime::ParamInfo { name: #pstrs, default: #pdefaults }),*],
+                points: &[#(::gpme::runtime::PointInfo { name: #point_names, link: #point_links }),*],
+                constraints: &[#(#cnames),*],
+                independent: &[#(#indep),*],
+                dependent: &[#(#dep),*],
+                tip: #tip_info,
+                mass_algorithm: #mass_alg,
+                ops: &[#(#ops_items),*],
+                equations: #text,
+                equations_latex: #latex,
+            };
+
+            #(#fn_items)*
+
+            #last_origin
+
+            impl ::gpme::runtime::Model<#n, #m> for Model {
+                fn info(&self) -> &'static ::gpme::runtime::ModelInfo { &INFO }
+                fn set_param(&mut self, name: &str, value: f64) -> ::core::result::Result<(), ::gpme::runtime::UnknownParam> {
+                    match name {
+                        #(#pstrs => { self.params.#pnames = value; Ok(()) })*
+                        _ => { let _ = value; Err(::gpme::runtime::UnknownParam) }
+                    }
+                }
+                fn param(&self, name: &str) -> ::core::option::Option<f64> {
+                    match name {
+                        #(#pstrs => Some(self.params.#pnames),)*
+                        _ => None,
+                    }
+                }
+                #[inline] fn transforms(&self, q: &[f64; N], out: &mut [[[f64; 4]; 4]; N]) {
+                    transforms(&self.params, q, out);
+                    for t in out.iter_mut() { t[3] = [0.0, 0.0, 0.0, 1.0]; }
+                }
+                #[inline] fn mass_matrix(&self, q: &[f64; N], out: &mut [[f64; N]; N]) { mass_matrix(&self.params, q, out) }
+                #[inline] fn coriolis(&self, q: &[f64; N], qd: &[f64; N], out: &mut [f64; N]) { coriolis(&self.params, q, qd, out) }
+                #[inline] fn gravity(&self, q: &[f64; N], out: &mut [f64; N]) { gravity(&self.params, q, out) }
+                #[inline] fn terms(&self, q: &[f64; N], qd: &[f64; N], t: f64, out: &mut ::gpme::runtime::Terms<N, M>) { terms(&self.params, q, qd, t, out) }
+                #[inline] fn constraints(&self, q: &[f64; N], t: f64, out: &mut [f64; M]) { constraints(&self.params, q, t, out) }
+                #[inline] fn constraint_jacobian(&self, q: &[f64; N], t: f64, a: &mut [[f64; N]; M], phi_t: &mut [f64; M]) { constraint_jacobian(&self.params, q, t, a, phi_t) }
+                #[inline] fn constraint_bias(&self, q: &[f64; N], qd: &[f64; N], t: f64, out: &mut [f64; M]) { constraint_bias(&self.params, q, qd, t, out) }
+                fn point(&self, k: usize, q: &[f64; N], qd: &[f64; N], out: &mut ::gpme::runtime::PointKinematics<N>) {
+                    let p = &self.params;
+                    match k {
+                        #(#point_idx => #point_fns(p, q, qd, out),)*
+                        _ => panic!("point index {} out of range: the model has {} points", k, INFO.points.len()),
+                    }
+                }
+                #[inline] fn tip(&self, q: &[f64; N], qd: &[f64; N], out: &mut ::gpme::runtime::PointKinematics<N>) { let p = &self.params; #tip_body }
+                #[inline] fn kinetic_energy(&self, q: &[f64; N], qd: &[f64; N]) -> f64 { kinetic_energy(&self.params, q, qd) }
+                #[inline] fn potential_energy(&self, q: &[f64; N]) -> f64 { potential_energy(&self.params, q) }
+                #[inline] fn inverse_dynamics(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], tau: &mut [f64; N]) { inverse_dynamics(&self.params, q, qd, qdd, tau) }
+                #[inline] fn joint_wrenches(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], out: &mut [::gpme::runtime::Wrench; N]) { joint_wrenches(&self.params, q, qd, qdd, out) }
+            }
+        }
+    }
+}
+
+/// The point the constraints refer to: the tip of a programmed motion.
+fn tip_point(model: &Model) -> Option<usize> {
+    fn first_point(e: &crate::syntax::Ex) -> Option<String> {
+        use crate::syntax::Ex;
+        match e {
+            Ex::Field(p, _) => Some(p.to_string()),
+            Ex::Call(_, args) => args.iter().find_map(first_point),
+            Ex::Neg(x, _) | Ex::Pow(x, _, _) | Ex::Angle(x, _, _) => first_point(x),
+            Ex::Bin(l, _, r) => first_point(l).or_else(|| first_point(r)),
+            _ => None,
+        }
+    }
+    let name = model.constraints.iter().find_map(|c| first_point(&c.lhs).or_else(|| first_point(&c.rhs)))?;
+    model.points.iter().position(|p| p.name == name)
+}
+
+/// Kinematics of the origin of the last link frame, for models without a constrained point.
+fn last_frame_origin(eq: &Equations) -> TokenStream {
+    // Built in a scratch copy of the arena's view: the origin is the translation of T^(n).
+    let t = eq.transforms.last().expect("at least one link");
+    let n = eq.n;
+    let mut outs = Vec::new();
+    for r in 0..3 {
+        outs.push((quote! { out.position[#r] }, format!("o.r[{r}]"), t.p[r]));
+    }
+    let jd = &eq.tip_origin;
+    for r in 0..3 {
+        for i in 0..n {
+            outs.push((quote! { out.jacobian[#r][#i] }, format!("o.C[{r}][{i}]"), jd.jacobian[i][r]));
+        }
+    }
+    for r in 0..3 {
+        outs.push((quote! { out.drift[#r] }, format!("o.d[{r}]"), jd.drift[r]));
+    }
+    let (b, ..) = body(eq, &Function { name: "last_frame_origin", outputs: outs });
+    quote! {
+        /// Kinematics of the origin of the last link frame.
+        #[allow(unused_variables, clippy::all)]
+        pub fn last_frame_origin(p: &Params, q: &[f64; N], qd: &[f64; N], out: &mut ::gpme::runtime::PointKinematics<N>) { #b }
+    }
+}

@@ -1,0 +1,162 @@
+//! What every model provides: the [`Model`] trait, implemented by `gpme_model!` for generated
+//! models and by [`crate::numeric::NumericModel`] for chains evaluated at run time.
+//!
+//! Names follow the paper (eq. numbers refer to it): `M` the mass matrix and `h` the velocity
+//! terms of eq. (12), `C` and `d` the Jacobian and drift of a point (eq. 10), `A` and `b` the
+//! constraint rows with `A qdd + b = 0` (eq. 10.3-10.4: the paper's `u, v` and `C3, d3`).
+
+/// A joint of a serial chain.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointKind {
+    Revolute,
+    Prismatic,
+}
+
+/// Operation counts of one generated function, after common-subexpression elimination.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct OpCounts {
+    pub adds: usize,
+    pub muls: usize,
+    pub divs: usize,
+    /// sin, cos, sqrt, ... (`sin_cos` of one argument counts two).
+    pub calls: usize,
+}
+
+impl OpCounts {
+    pub const fn total(&self) -> usize {
+        self.adds + self.muls + self.divs + self.calls
+    }
+}
+
+/// A model parameter: a field of the generated `Params`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamInfo {
+    pub name: &'static str,
+    pub default: f64,
+}
+
+/// A named point on a link.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PointInfo {
+    pub name: &'static str,
+    /// 0-based link index.
+    pub link: usize,
+}
+
+/// Static description of a model.
+#[derive(Clone, Copy, Debug)]
+pub struct ModelInfo {
+    pub name: &'static str,
+    /// `"standard"` or `"modified"` D-H.
+    pub convention: &'static str,
+    pub coordinates: &'static [&'static str],
+    pub joints: &'static [JointKind],
+    pub params: &'static [ParamInfo],
+    pub points: &'static [PointInfo],
+    pub constraints: &'static [&'static str],
+    pub independent: &'static [usize],
+    pub dependent: &'static [usize],
+    /// The point the constraints use (`None`: the tip is the origin of the last link frame).
+    pub tip: Option<usize>,
+    /// How the mass matrix was generated.
+    pub mass_algorithm: &'static str,
+    /// Operation counts per generated function.
+    pub ops: &'static [(&'static str, OpCounts)],
+    /// The generated equations as text, one assignment per line, function by function.
+    pub equations: &'static str,
+    /// The same as LaTeX `aligned` blocks.
+    pub equations_latex: &'static str,
+}
+
+impl ModelInfo {
+    pub fn ops_of(&self, function: &str) -> Option<OpCounts> {
+        self.ops.iter().find(|(f, _)| *f == function).map(|(_, o)| *o)
+    }
+}
+
+/// Position, Jacobian `C` and drift `d = Cdot qd` of a point (eq. 10), in base coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointKinematics<const N: usize> {
+    pub position: [f64; 3],
+    pub jacobian: [[f64; N]; 3],
+    pub drift: [f64; 3],
+}
+
+impl<const N: usize> Default for PointKinematics<N> {
+    fn default() -> Self {
+        PointKinematics { position: [0.0; 3], jacobian: [[0.0; N]; 3], drift: [0.0; 3] }
+    }
+}
+
+/// Force and moment exerted on link `i` by link `i-1` at joint `i`, in the joint's frame: its z
+/// axis is the joint axis, its origin on that axis (for standard D-H, frame `i-1` turned by
+/// `theta_i` and moved by `d_i`; for modified D-H, frame `i`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Wrench {
+    pub force: [f64; 3],
+    pub moment: [f64; 3],
+}
+
+impl Wrench {
+    /// The magnitude of the reaction force perpendicular to the joint axis: `f_n` of eq. (8).
+    pub fn normal_force(&self) -> f64 {
+        crate::math::sqrt(self.force[0] * self.force[0] + self.force[1] * self.force[1])
+    }
+}
+
+/// The terms of eq. (12) at one state: `M qdd + h + g = Q` and `A qdd + b = 0`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Terms<const N: usize, const M: usize> {
+    pub mass: [[f64; N]; N],
+    /// `h = C(q, qd) qd`, on the same side as `M qdd`.
+    pub coriolis: [f64; N],
+    pub gravity: [f64; N],
+    pub a: [[f64; N]; M],
+    pub b: [f64; M],
+}
+
+impl<const N: usize, const M: usize> Default for Terms<N, M> {
+    fn default() -> Self {
+        Terms { mass: [[0.0; N]; N], coriolis: [0.0; N], gravity: [0.0; N], a: [[0.0; N]; M], b: [0.0; M] }
+    }
+}
+
+/// A parameter name the model does not have.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UnknownParam;
+
+/// The dynamics of a serial chain with `N` coordinates and `M` programmed constraints.
+///
+/// All methods write into caller-owned fixed-size arrays and never allocate.
+pub trait Model<const N: usize, const M: usize> {
+    fn info(&self) -> &'static ModelInfo;
+    /// Sets a parameter by name.
+    fn set_param(&mut self, name: &str, value: f64) -> Result<(), UnknownParam>;
+    fn param(&self, name: &str) -> Option<f64>;
+    /// `T^(l)` of eq. (4): the pose of every link frame in the base.
+    fn transforms(&self, q: &[f64; N], out: &mut [[[f64; 4]; 4]; N]);
+    fn mass_matrix(&self, q: &[f64; N], out: &mut [[f64; N]; N]);
+    /// `h = C(q, qd) qd`.
+    fn coriolis(&self, q: &[f64; N], qd: &[f64; N], out: &mut [f64; N]);
+    /// `g(q)`, the gradient of the potential energy.
+    fn gravity(&self, q: &[f64; N], out: &mut [f64; N]);
+    /// M, h, g, A and b in one pass (shared subexpressions computed once).
+    fn terms(&self, q: &[f64; N], qd: &[f64; N], t: f64, out: &mut Terms<N, M>);
+    /// `Phi(q, t)`, the constraint residuals (eq. 9).
+    fn constraints(&self, q: &[f64; N], t: f64, out: &mut [f64; M]);
+    /// `A = dPhi/dq` and `dPhi/dt` at fixed q, so that `dPhi/dt = A qd + phi_t`.
+    fn constraint_jacobian(&self, q: &[f64; N], t: f64, a: &mut [[f64; N]; M], phi_t: &mut [f64; M]);
+    /// `b` in `A qdd + b = 0`.
+    fn constraint_bias(&self, q: &[f64; N], qd: &[f64; N], t: f64, b: &mut [f64; M]);
+    /// Kinematics of the declared point `k`.
+    fn point(&self, k: usize, q: &[f64; N], qd: &[f64; N], out: &mut PointKinematics<N>);
+    /// Kinematics of the tip (see [`ModelInfo::tip`]).
+    fn tip(&self, q: &[f64; N], qd: &[f64; N], out: &mut PointKinematics<N>);
+    fn kinetic_energy(&self, q: &[f64; N], qd: &[f64; N]) -> f64;
+    /// `-sum_l m_l g . c_l`.
+    fn potential_energy(&self, q: &[f64; N]) -> f64;
+    /// `M qdd + h + g` by Newton-Euler.
+    fn inverse_dynamics(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], tau: &mut [f64; N]);
+    /// Joint wrenches by Newton-Euler at `(q, qd, qdd)` with gravity.
+    fn joint_wrenches(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], out: &mut [Wrench; N]);
+}
