@@ -5,6 +5,50 @@
 //! equations (GPME) of the reference-dynamics method: the mass matrix
 //! `M`, velocity terms `h`, gravity `g`, constraint rows `A` and convective terms `b`, point
 //! Jacobians and drifts, energies and Newton-Euler joint wrenches.
+//!
+//! # Declaring a model
+//!
+//! ```
+//! gpme::gpme_model! {
+//!     /// Planar 2R arm in a vertical plane, its tip kept at height 0.5 m.
+//!     pub mod arm {
+//!         convention: standard;
+//!         gravity: [0, -g0, 0];
+//!         params { m2: 0.8, l2: 0.7, g0: 9.81 }
+//!         coordinates { q1, q2 }
+//!         link revolute {
+//!             theta: q1, d: 0, a: 1.0, alpha: 0 deg,
+//!             mass: 1.0, com: [-0.5, 0, 0],
+//!             inertia: { yy: 0.0833, zz: 0.0833 },
+//!         }
+//!         link revolute {
+//!             theta: q2, a: l2, alpha: 0 deg,
+//!             mass: m2, com: [-l2 / 2, 0, 0],
+//!             inertia: { yy: m2 * l2^2 / 12, zz: m2 * l2^2 / 12 },
+//!         }
+//!         point tip: link 2, [0, 0, 0];
+//!         constraint height: tip.y - 0.5 = 0;
+//!         independent { q1 }
+//!     }
+//! }
+//!
+//! use gpme::Model;
+//! let model = arm::Model::default();
+//! let mut terms = gpme::Terms::<2, 1>::default();
+//! model.terms(&[0.3, 0.4], &[0.1, -0.2], 0.0, &mut terms);
+//! assert!(terms.mass[0][0] > terms.mass[1][1]);
+//! println!("{}", arm::INFO.equations);
+//! ```
+//!
+//! The sections: `convention:` (`standard` or `modified`, Craig), `gravity:` (default
+//! `[0, 0, -9.81]`), `params { name: default, .. }` (symbols in the code, fields of `Params`),
+//! `coordinates { .. }`, one `link revolute { .. }` or `link prismatic { .. }` per joint with keys
+//! `theta`, `d`, `a`, `alpha`, `offset`, `mass`, `com`, `inertia { xx, yy, zz, xy, xz, yz }`
+//! (about the centre of mass, link-frame axes; omitted entries are 0) and
+//! `unphysical_inertia: allowed`; `point NAME: link K, [x, y, z];`;
+//! `constraint NAME: lhs = rhs;` over point coordinates (`E.x`), coordinates, parameters and `t`;
+//! `independent { .. }`. Angles need a unit (`90 deg`, `1.2 rad`). Functions: sin, cos, tan,
+//! sqrt, exp, ln; `^` takes an integer exponent.
 #![cfg_attr(not(feature = "std"), no_std)]
 
 pub use gpme_derive::gpme_model;

@@ -38,7 +38,11 @@ fn compare(generated: &dyn DynModel, numeric: &dyn DynModel, seed: u64, states: 
         let (g, m) = (generated.evaluate(&q, &qd, &qdd, 0.0), numeric.evaluate(&q, &qd, &qdd, 0.0));
         for ((name, a), (_, b)) in fields(&g).into_iter().zip(fields(&m)) {
             let d = rel_diff(&a, &b);
-            assert!(d < 1e-10, "{}: state {k} ({q:?}, {qd:?}, {qdd:?}): {name} differs by {d:e}\n generated {a:?}\n numeric   {b:?}", generated.name());
+            assert!(
+                d < 1e-10,
+                "{}: state {k} ({q:?}, {qd:?}, {qdd:?}): {name} differs by {d:e}\n generated {a:?}\n numeric   {b:?}",
+                generated.name()
+            );
             worst = worst.max(d);
         }
     }

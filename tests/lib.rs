@@ -28,9 +28,12 @@ impl Rng {
 }
 
 /// Largest absolute difference between `a` and `b`, relative to the largest entry of either.
+///
+/// The scale is at least 1e-3 so that two round-off residues of an exact zero (1e-16 against
+/// 0, say) do not count as a relative difference of order one.
 pub fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
     assert_eq!(a.len(), b.len(), "length mismatch");
-    let scale = a.iter().chain(b).fold(0.0f64, |m, x| m.max(x.abs())).max(1e-12);
+    let scale = a.iter().chain(b).fold(0.0f64, |m, x| m.max(x.abs())).max(1e-3);
     a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
 }
 

@@ -9,7 +9,9 @@ pub const NAMES: [&str; 4] = ["paper_4link", "puma560", "planar_2r", "panda"];
 /// A compiled model by name, with its static description.
 pub fn by_name(name: &str) -> Option<(Box<dyn DynModel>, &'static ModelInfo)> {
     Some(match name {
-        "paper_4link" => (Box::new(Generated::<_, 4, 2>(crate::paper_4link::Model::default())), &crate::paper_4link::INFO),
+        "paper_4link" => {
+            (Box::new(Generated::<_, 4, 2>(crate::paper_4link::Model::default())), &crate::paper_4link::INFO)
+        }
         "puma560" => (Box::new(Generated::<_, 6, 0>(crate::puma560::Model::default())), &crate::puma560::INFO),
         "planar_2r" => (Box::new(Generated::<_, 2, 0>(crate::planar_2r::Model::default())), &crate::planar_2r::INFO),
         "panda" => (Box::new(Generated::<_, 7, 0>(crate::panda::Model::default())), &crate::panda::INFO),

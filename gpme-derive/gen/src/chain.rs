@@ -205,7 +205,8 @@ pub fn build(a: &mut Arena, model: &Model, syms: &Symbols) -> Chain {
         let inertia = mat_mul(a, &ri, &transpose(&post.r));
         links.push(ChainLink { kind: l.kind, coord: l.coord, pre, post, mass, com, inertia });
     }
-    let gravity = [lower(a, &env, &model.gravity[0]), lower(a, &env, &model.gravity[1]), lower(a, &env, &model.gravity[2])];
+    let gravity =
+        [lower(a, &env, &model.gravity[0]), lower(a, &env, &model.gravity[1]), lower(a, &env, &model.gravity[2])];
     Chain { links, gravity }
 }
 

@@ -27,6 +27,7 @@ fn sym_tokens(kind: &SymKind) -> TokenStream {
             quote! { p.#f }
         }
         SymKind::Time => quote! { t },
+        SymKind::Placeholder(_) => unreachable!("placeholders are substituted before emission"),
     }
 }
 
@@ -158,14 +159,22 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
             "mass_matrix" => quote! { (p: &Params, q: &[f64; N], out: &mut [[f64; N]; N]) },
             "coriolis" => quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], out: &mut [f64; N]) },
             "gravity" => quote! { (p: &Params, q: &[f64; N], out: &mut [f64; N]) },
-            "terms" => quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, out: &mut ::gpme::runtime::Terms<N, M>) },
+            "terms" => {
+                quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, out: &mut ::gpme::runtime::Terms<N, M>) }
+            }
             "constraints" => quote! { (p: &Params, q: &[f64; N], t: f64, out: &mut [f64; M]) },
-            "constraint_jacobian" => quote! { (p: &Params, q: &[f64; N], t: f64, a: &mut [[f64; N]; M], phi_t: &mut [f64; M]) },
+            "constraint_jacobian" => {
+                quote! { (p: &Params, q: &[f64; N], t: f64, a: &mut [[f64; N]; M], phi_t: &mut [f64; M]) }
+            }
             "constraint_bias" => quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, out: &mut [f64; M]) },
             "kinetic_energy" => quote! { (p: &Params, q: &[f64; N], qd: &[f64; N]) -> f64 },
             "potential_energy" => quote! { (p: &Params, q: &[f64; N]) -> f64 },
-            "inverse_dynamics" => quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], out: &mut [f64; N]) },
-            "joint_wrenches" => quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], out: &mut [::gpme::runtime::Wrench; N]) },
+            "inverse_dynamics" => {
+                quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], out: &mut [f64; N]) }
+            }
+            "joint_wrenches" => {
+                quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], out: &mut [::gpme::runtime::Wrench; N]) }
+            }
             _ => quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], out: &mut ::gpme::runtime::PointKinematics<N>) },
         };
         let is_scalar = matches!(f.name, "kinetic_energy" | "potential_energy");
@@ -223,7 +232,8 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
         MassAlgorithm::NewtonEulerColumns => "Newton-Euler columns",
     };
     let last_origin = last_frame_origin(eq);
-    let params_doc = format!("Parameters of `{name_str}` (defaults as declared); all other constants are folded into the code.");
+    let params_doc =
+        format!("Parameters of `{name_str}` (defaults as declared); all other constants are folded into the code.");
 
     quote! {
         #(#attrs)*

@@ -77,7 +77,14 @@ struct Kin {
 }
 
 /// Newton-Euler in joint frames. `qd`/`qdd` may be zero nodes; `g` is the gravity vector.
-fn newton_euler(a: &mut Arena, chain: &Chain, frames: &[Frame], qd: &[Id], qdd: &[Id], g: V3) -> (Vec<Id>, Vec<WrenchExpr>) {
+fn newton_euler(
+    a: &mut Arena,
+    chain: &Chain,
+    frames: &[Frame],
+    qd: &[Id],
+    qdd: &[Id],
+    g: V3,
+) -> (Vec<Id>, Vec<WrenchExpr>) {
     let n = chain.links.len();
     let z = a.zero();
     let mut w = v_zero(a);
@@ -355,13 +362,15 @@ pub fn derive(model: &Model) -> Equations {
 
     let mut differ = Differ::new();
     let mut points = Vec::new();
-    let mut point_pos = HashMap::new();
     for p in &model.points {
         let coords: Vec<String> = model.coords.iter().map(|c| c.to_string()).collect();
         let env = Env { syms: &syms, coords: &coords, points: &HashMap::new() };
-        let r: V3 = [chain::lower(&mut a, &env, &p.position[0]), chain::lower(&mut a, &env, &p.position[1]), chain::lower(&mut a, &env, &p.position[2])];
+        let r: V3 = [
+            chain::lower(&mut a, &env, &p.position[0]),
+            chain::lower(&mut a, &env, &p.position[1]),
+            chain::lower(&mut a, &env, &p.position[2]),
+        ];
         let position = chain::point_world(&mut a, &chain, &world, p.link, r);
-        point_pos.insert(p.name.to_string(), position);
         let (jacobian, drift) = jacobian_and_drift(&mut a, &mut differ, &syms, &position);
         points.push(PointExpr { position, jacobian, drift });
     }
@@ -370,38 +379,7 @@ pub fn derive(model: &Model) -> Equations {
     let (jacobian, drift) = jacobian_and_drift(&mut a, &mut differ, &syms, &origin);
     let tip_origin = PointExpr { position: origin, jacobian, drift };
 
-    let coords: Vec<String> = model.coords.iter().map(|c| c.to_string()).collect();
-    let env = Env { syms: &syms, coords: &coords, points: &point_pos };
-    let mut phi = Vec::new();
-    let mut arows = Vec::new();
-    let mut phi_t = Vec::new();
-    let mut b = Vec::new();
-    for c in &model.constraints {
-        let l = chain::lower(&mut a, &env, &c.lhs);
-        let r = chain::lower(&mut a, &env, &c.rhs);
-        let f = a.sub(l, r);
-        let row: Vec<Id> = syms.q.iter().map(|&q| differ.diff(&mut a, f, q)).collect();
-        let ft = match a.find_sym(&SymKind::Time) {
-            Some(t) => differ.diff(&mut a, f, t),
-            None => a.zero(),
-        };
-        // dPhi/dt = A qd + Phi_t; its total derivative is A qdd + b.
-        let mut terms: Vec<Id> = row.iter().zip(&syms.qd).map(|(&ai, &qd)| a.mul2(ai, qd)).collect();
-        terms.push(ft);
-        let phidot = a.add(&terms);
-        let mut bt: Vec<Id> = syms.q.iter().zip(&syms.qd).map(|(&q, &qd)| {
-            let d = differ.diff(&mut a, phidot, q);
-            a.mul2(d, qd)
-        }).collect();
-        if let Some(t) = a.find_sym(&SymKind::Time) {
-            bt.push(differ.diff(&mut a, phidot, t));
-        }
-        phi.push(f);
-        arows.push(row);
-        phi_t.push(ft);
-        b.push(a.add(&bt));
-    }
-
+    let (phi, arows, phi_t, b) = constraint_terms(&mut a, &mut differ, model, &syms, &points);
     Equations {
         arena: a,
         syms,
@@ -426,16 +404,117 @@ pub fn derive(model: &Model) -> Equations {
 
 /// C = dp/dq and d = sum_i d(C qd)/dq_i qd_i (eq. 10).
 fn jacobian_and_drift(a: &mut Arena, differ: &mut Differ, syms: &Symbols, p: &V3) -> (Vec<[Id; 3]>, V3) {
-    let jac: Vec<[Id; 3]> = syms.q.iter().map(|&q| [differ.diff(a, p[0], q), differ.diff(a, p[1], q), differ.diff(a, p[2], q)]).collect();
+    let jac: Vec<[Id; 3]> =
+        syms.q.iter().map(|&q| [differ.diff(a, p[0], q), differ.diff(a, p[1], q), differ.diff(a, p[2], q)]).collect();
     let mut drift = v_zero(a);
     for k in 0..3 {
         let terms: Vec<Id> = jac.iter().zip(&syms.qd).map(|(c, &qd)| a.mul2(c[k], qd)).collect();
         let cqd = a.add(&terms);
-        let dterms: Vec<Id> = syms.q.iter().zip(&syms.qd).map(|(&q, &qd)| {
-            let d = differ.diff(a, cqd, q);
-            a.mul2(d, qd)
-        }).collect();
+        let dterms: Vec<Id> = syms
+            .q
+            .iter()
+            .zip(&syms.qd)
+            .map(|(&q, &qd)| {
+                let d = differ.diff(a, cqd, q);
+                a.mul2(d, qd)
+            })
+            .collect();
         drift[k] = a.add(&dterms);
     }
     (jac, drift)
+}
+
+type ConstraintParts = (Vec<Id>, Vec<Vec<Id>>, Vec<Id>, Vec<Id>);
+
+/// Phi, A, Phi_t and b of every constraint, by the chain rule through the point coordinates.
+///
+/// Each constraint is first built over stand-ins X for the point coordinates, so its derivatives
+/// are small: with z = (X, q, t) and rates zdot = (C qd, qd, 1),
+/// `A_i = sum_k dPhi/dX_k C_ki + dPhi/dq_i` and
+/// `b = sum_k dPhi/dX_k d_k + sum_uv d2Phi/dz_u dz_v zdot_u zdot_v`,
+/// which for the paper's ellipse is exactly its `u` and `v` (eq. 10) built on the point's `C`
+/// and `d`. Differentiating the substituted Phi instead repeats the chain's derivatives inside
+/// every term and costs several times more operations.
+fn constraint_terms(
+    a: &mut Arena,
+    differ: &mut Differ,
+    model: &Model,
+    syms: &Symbols,
+    points: &[PointExpr],
+) -> ConstraintParts {
+    let n = syms.q.len();
+    let coords: Vec<String> = model.coords.iter().map(|c| c.to_string()).collect();
+    let mut stand_in = HashMap::new();
+    let mut subst = HashMap::new();
+    // Variables z with their rates zdot and, for point coordinates, the drift d (the part of
+    // zddot that does not multiply qdd).
+    let mut vars: Vec<(Id, Id, Option<Id>)> = Vec::new();
+    for (k, p) in model.points.iter().enumerate() {
+        let mut xs = [a.zero(); 3];
+        for r in 0..3 {
+            let name = format!("{}.{}", p.name, ["x", "y", "z"][r]);
+            let x = a.sym(&name, SymKind::Placeholder(3 * k + r));
+            xs[r] = x;
+            subst.insert(x, points[k].position[r]);
+            let terms: Vec<Id> = (0..n).map(|i| a.mul2(points[k].jacobian[i][r], syms.qd[i])).collect();
+            let v = a.add(&terms);
+            vars.push((x, v, Some(points[k].drift[r])));
+        }
+        stand_in.insert(p.name.to_string(), xs);
+    }
+    for i in 0..n {
+        vars.push((syms.q[i], syms.qd[i], None));
+    }
+    let env = Env { syms, coords: &coords, points: &stand_in };
+    let (mut phi, mut rows, mut phi_t, mut bias) = (vec![], vec![], vec![], vec![]);
+    for c in &model.constraints {
+        let l = chain::lower(a, &env, &c.lhs);
+        let r = chain::lower(a, &env, &c.rhs);
+        let f = a.sub(l, r);
+        let mut all = vars.clone();
+        if let Some(t) = a.find_sym(&SymKind::Time) {
+            let one = a.one();
+            all.push((t, one, None));
+        }
+        let grad: Vec<Id> = all.iter().map(|v| differ.diff(a, f, v.0)).collect();
+        let mut row = vec![a.zero(); n];
+        let mut b_terms = Vec::new();
+        for (u, (_, _, drift)) in all.iter().enumerate() {
+            if a.is_zero(grad[u]) {
+                continue;
+            }
+            if let Some(d) = drift {
+                b_terms.push(a.mul2(grad[u], *d));
+            }
+            for v in u..all.len() {
+                let h = differ.diff(a, grad[u], all[v].0);
+                if a.is_zero(h) {
+                    continue;
+                }
+                let k = a.int(if u == v { 1 } else { 2 });
+                b_terms.push(a.mul(&[k, h, all[u].1, all[v].1]));
+            }
+        }
+        for (k, _) in model.points.iter().enumerate() {
+            for r in 0..3 {
+                let g = grad[3 * k + r];
+                for (i, slot) in row.iter_mut().enumerate() {
+                    let t = a.mul2(g, points[k].jacobian[i][r]);
+                    *slot = a.add2(*slot, t);
+                }
+            }
+        }
+        let base = 3 * model.points.len();
+        for (i, slot) in row.iter_mut().enumerate() {
+            *slot = a.add2(*slot, grad[base + i]);
+        }
+        let ft = if all.len() > base + n { grad[base + n] } else { a.zero() };
+        let b = a.add(&b_terms);
+        let mut memo = HashMap::new();
+        phi.push(a.substitute(f, &subst, &mut memo));
+        rows.push(row.iter().map(|&x| a.substitute(x, &subst, &mut memo)).collect());
+        phi_t.push(a.substitute(ft, &subst, &mut memo));
+        bias.push(a.substitute(b, &subst, &mut memo));
+    }
+    (phi, rows, phi_t, bias)
 }

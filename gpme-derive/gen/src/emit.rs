@@ -31,7 +31,12 @@ impl Ops {
 impl std::ops::Add for Ops {
     type Output = Ops;
     fn add(self, o: Ops) -> Ops {
-        Ops { adds: self.adds + o.adds, muls: self.muls + o.muls, divs: self.divs + o.divs, calls: self.calls + o.calls }
+        Ops {
+            adds: self.adds + o.adds,
+            muls: self.muls + o.muls,
+            divs: self.divs + o.divs,
+            calls: self.calls + o.calls,
+        }
     }
 }
 
@@ -41,7 +46,12 @@ enum Op {
     /// Terms with a sign each (`-x` for a term `-1 * x`).
     Sum(Vec<(bool, Id)>),
     /// `sign * coef * num / den`, each factor with its positive exponent.
-    Prod { negative: bool, coef: Option<Num>, num: Vec<(Id, i32)>, den: Vec<(Id, i32)> },
+    Prod {
+        negative: bool,
+        coef: Option<Num>,
+        num: Vec<(Id, i32)>,
+        den: Vec<(Id, i32)>,
+    },
     Call(Func, Id),
     /// `sin` and `cos` of one argument: the statement computes both.
     SinCos(Id),
@@ -71,7 +81,7 @@ fn prod_parts(a: &Arena, fs: &[Id]) -> Op {
     let mut coef = None;
     let mut negative = false;
     let mut num = Vec::new();
-    let mut den = Vec::new();
+    let den = Vec::new();
     for &f in fs {
         match a.node(f) {
             Node::Num(n) => {
@@ -79,8 +89,8 @@ fn prod_parts(a: &Arena, fs: &[Id]) -> Op {
                 let m = if negative { n.neg() } else { *n };
                 coef = (!m.is_one()).then_some(m);
             }
-            Node::Pow(b, k) if *k < 0 => den.push((*b, -k)),
-            Node::Pow(b, k) if *k <= 4 => num.push((*b, *k)),
+            // A reciprocal is its own statement, so each distinct one costs one division.
+            Node::Pow(b, k) if (1..=4).contains(k) => num.push((*b, *k)),
             _ => num.push((f, 1)),
         }
     }
@@ -180,6 +190,55 @@ impl Program {
             }
         }
         o
+    }
+
+    /// Runs the program by interpretation: the values the emitted code computes for the roots,
+    /// statement by statement (used to check that scheduling preserves values).
+    pub fn eval(&self, a: &Arena, binding: &dyn crate::expr::Binding) -> Result<Vec<f64>, String> {
+        let mut vals: Vec<(f64, f64)> = Vec::with_capacity(self.stmts.len());
+        let operand = |vals: &Vec<(f64, f64)>, id: Id| -> Result<f64, String> {
+            match a.node(id) {
+                Node::Num(n) => Ok(n.to_f64()),
+                Node::Sym(s) => {
+                    let (name, kind) = a.sym_info(*s);
+                    binding.value(name, kind).ok_or_else(|| format!("no value for `{name}`"))
+                }
+                _ => {
+                    let k = self.slot[&id];
+                    Ok(if self.cos_half.get(&id) == Some(&k) { vals[k].1 } else { vals[k].0 })
+                }
+            }
+        };
+        for (_, op) in &self.stmts {
+            let v = match op {
+                Op::Sum(ts) => {
+                    let mut acc = 0.0;
+                    for (neg, t) in ts {
+                        let x = operand(&vals, *t)?;
+                        acc += if *neg { -x } else { x };
+                    }
+                    (acc, 0.0)
+                }
+                Op::Prod { negative, coef, num, den } => {
+                    let mut p = coef.map_or(1.0, Num::to_f64);
+                    for (f, k) in num {
+                        p *= operand(&vals, *f)?.powi(*k);
+                    }
+                    let mut d = 1.0;
+                    for (f, k) in den {
+                        d *= operand(&vals, *f)?.powi(*k);
+                    }
+                    (if *negative { -p / d } else { p / d }, 0.0)
+                }
+                Op::Call(f, x) => (f.apply(operand(&vals, *x)?), 0.0),
+                Op::SinCos(x) => {
+                    let x = operand(&vals, *x)?;
+                    (x.sin(), x.cos())
+                }
+            };
+            vals.push(v);
+        }
+        self.roots.iter().map(|&r| operand(&vals, r)).collect()
     }
 
     /// The number of statements.
@@ -454,7 +513,13 @@ pub fn latex_name(name: &str) -> String {
     };
     let split = base.find(|c: char| c.is_ascii_digit() || c == '_').unwrap_or(base.len());
     let (stem, sub) = base.split_at(split);
-    let stem = if GREEK.contains(&stem) { format!("\\{stem}") } else if stem.len() > 1 { format!("\\mathrm{{{stem}}}") } else { stem.to_string() };
+    let stem = if GREEK.contains(&stem) {
+        format!("\\{stem}")
+    } else if stem.len() > 1 {
+        format!("\\mathrm{{{stem}}}")
+    } else {
+        stem.to_string()
+    };
     let stem = match dots {
         1 => format!("\\dot{{{stem}}}"),
         2 => format!("\\ddot{{{stem}}}"),

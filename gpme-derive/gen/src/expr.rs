@@ -35,6 +35,9 @@ pub enum SymKind {
     Param(String),
     /// Time `t`.
     Time,
+    /// A stand-in for a point coordinate while constraints are differentiated by the chain rule;
+    /// always substituted away before emission.
+    Placeholder(usize),
 }
 
 /// Unary functions the engine knows how to differentiate and emit.
@@ -410,6 +413,34 @@ impl Arena {
 
     pub fn cos(&mut self, x: Id) -> Id {
         self.call(Func::Cos, x)
+    }
+
+    /// `e` with the symbol nodes in `map` replaced, rebuilt (and so re-simplified) bottom-up.
+    pub fn substitute(&mut self, e: Id, map: &HashMap<Id, Id>, memo: &mut HashMap<Id, Id>) -> Id {
+        if let Some(&r) = map.get(&e).or_else(|| memo.get(&e)) {
+            return r;
+        }
+        let r = match self.node(e).clone() {
+            Node::Num(_) | Node::Sym(_) => e,
+            Node::Add(xs) => {
+                let ys: Vec<Id> = xs.iter().map(|&x| self.substitute(x, map, memo)).collect();
+                self.add(&ys)
+            }
+            Node::Mul(xs) => {
+                let ys: Vec<Id> = xs.iter().map(|&x| self.substitute(x, map, memo)).collect();
+                self.mul(&ys)
+            }
+            Node::Pow(b, k) => {
+                let b = self.substitute(b, map, memo);
+                self.pow(b, k)
+            }
+            Node::Call(f, x) => {
+                let x = self.substitute(x, map, memo);
+                self.call(f, x)
+            }
+        };
+        memo.insert(e, r);
+        r
     }
 
     /// The children of a node, in order.

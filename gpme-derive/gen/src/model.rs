@@ -160,18 +160,29 @@ impl Names<'_> {
                     return;
                 }
                 if self.coords.iter().any(|c| *c == s) {
-                    cx.error(id.span(), format!("coordinate `{s}` cannot appear here: link and point data are constants (use a parameter)"));
+                    cx.error(
+                        id.span(),
+                        format!(
+                            "coordinate `{s}` cannot appear here: link and point data are constants (use a parameter)"
+                        ),
+                    );
                 } else if s == "t" {
                     cx.error(id.span(), "time `t` may appear only in constraints");
                 } else if self.points.iter().any(|p| *p == s) {
-                    cx.error(id.span(), format!("`{s}` is a point: write one of its coordinates, `{s}.x`, `{s}.y` or `{s}.z`"));
+                    cx.error(
+                        id.span(),
+                        format!("`{s}` is a point: write one of its coordinates, `{s}.x`, `{s}.y` or `{s}.z`"),
+                    );
                 } else {
                     let mut cands: Vec<&str> = self.params.keys().map(String::as_str).collect();
                     let coord_names: Vec<String> = self.coords.iter().map(|c| c.to_string()).collect();
                     if scope == Scope::Constraint {
                         cands.extend(coord_names.iter().map(String::as_str));
                     }
-                    cx.error(id.span(), format!("unknown name `{s}`: declare it in `params {{ {s}: VALUE }}`{}", suggest(&s, cands)));
+                    cx.error(
+                        id.span(),
+                        format!("unknown name `{s}`: declare it in `params {{ {s}: VALUE }}`{}", suggest(&s, cands)),
+                    );
                 }
             }
             Ex::Field(p, f) => {
@@ -197,7 +208,13 @@ impl Names<'_> {
             Ex::Call(f, args) => {
                 let name = f.to_string();
                 if !crate::expr::Func::ALL.iter().any(|(n, _)| *n == name) {
-                    cx.error(f.span(), format!("unsupported function `{name}`: the functions are {FUNCTIONS}{}", suggest(&name, crate::expr::Func::ALL.iter().map(|(n, _)| *n))));
+                    cx.error(
+                        f.span(),
+                        format!(
+                            "unsupported function `{name}`: the functions are {FUNCTIONS}{}",
+                            suggest(&name, crate::expr::Func::ALL.iter().map(|(n, _)| *n))
+                        ),
+                    );
                 } else if args.len() != 1 {
                     cx.error(f.span(), format!("`{name}` takes one argument"));
                 }
@@ -229,7 +246,14 @@ impl<'a> Fields<'a> {
         for f in fields {
             let k = f.key.to_string();
             if !known.contains(&k.as_str()) {
-                cx.error(f.key.span(), format!("unknown key `{k}` in {what}: expected one of {}{}", known.join(", "), suggest(&k, known.iter().copied())));
+                cx.error(
+                    f.key.span(),
+                    format!(
+                        "unknown key `{k}` in {what}: expected one of {}{}",
+                        known.join(", "),
+                        suggest(&k, known.iter().copied())
+                    ),
+                );
             } else if map.insert(k.clone(), f).is_some() {
                 cx.error(f.key.span(), format!("duplicate key `{k}` in {what}"));
             }
@@ -283,12 +307,17 @@ pub fn inertia_problem(mass: f64, i: [f64; 6]) -> Option<String> {
     let scale = ev.iter().fold(0.0f64, |m, e| m.max(e.abs())).max(1e-300);
     let tol = 1e-9 * scale;
     if ev.iter().any(|&e| e < -tol) {
-        return Some(format!("inertia tensor is not positive semi-definite (principal moments {:.6}, {:.6}, {:.6})", ev[0], ev[1], ev[2]));
+        return Some(format!(
+            "inertia tensor is not positive semi-definite (principal moments {:.6}, {:.6}, {:.6})",
+            ev[0], ev[1], ev[2]
+        ));
     }
     for k in 0..3 {
         let (a, b, c) = (ev[k], ev[(k + 1) % 3], ev[(k + 2) % 3]);
         if a > b + c + tol {
-            return Some(format!("principal moments {a:.6}, {b:.6}, {c:.6} break the triangle inequality ({a:.6} > {b:.6} + {c:.6})"));
+            return Some(format!(
+                "principal moments {a:.6}, {b:.6}, {c:.6} break the triangle inequality ({a:.6} > {b:.6} + {c:.6})"
+            ));
         }
     }
     None
@@ -313,7 +342,8 @@ fn sym3_eigenvalues([xx, yy, zz, xy, xz, yz]: [f64; 6]) -> [f64; 3] {
     [e1, 3.0 * q - e1 - e3, e3]
 }
 
-const LINK_KEYS: [&str; 11] = ["theta", "d", "a", "alpha", "offset", "mass", "com", "inertia", "unphysical_inertia", "name", "about"];
+const LINK_KEYS: [&str; 11] =
+    ["theta", "d", "a", "alpha", "offset", "mass", "com", "inertia", "unphysical_inertia", "name", "about"];
 const INERTIA_KEYS: [&str; 6] = ["xx", "yy", "zz", "xy", "xz", "yz"];
 
 /// Validates a parsed declaration.
@@ -329,7 +359,13 @@ pub fn validate(d: Decl) -> syn::Result<Model> {
                 v => cx.error(v.span(), "the convention is `standard` (D-H as in Spong, Corke) or `modified` (Craig)"),
             },
             "gravity" => gravity = Some(s.value.clone()),
-            k => cx.error(s.key.span(), format!("unknown setting `{k}`: the settings are `convention` and `gravity`{}", suggest(k, ["convention", "gravity"]))),
+            k => cx.error(
+                s.key.span(),
+                format!(
+                    "unknown setting `{k}`: the settings are `convention` and `gravity`{}",
+                    suggest(k, ["convention", "gravity"])
+                ),
+            ),
         }
     }
 
@@ -339,7 +375,10 @@ pub fn validate(d: Decl) -> syn::Result<Model> {
     let mut declare = |cx: &mut Ctxt, id: &Ident, what: &'static str| {
         let s = id.to_string();
         if reserved.contains(&s.as_str()) {
-            cx.error(id.span(), format!("`{s}` is reserved (time, pi and angle units): choose another name for this {what}"));
+            cx.error(
+                id.span(),
+                format!("`{s}` is reserved (time, pi and angle units): choose another name for this {what}"),
+            );
         } else if let Some((prev, _)) = seen.get(&s) {
             cx.error(id.span(), format!("duplicate name `{s}`: it already names a {prev}"));
         } else {
@@ -380,10 +419,20 @@ pub fn validate(d: Decl) -> syn::Result<Model> {
     }
 
     if d.links.is_empty() {
-        cx.error(d.name.span(), "a model needs at least one link: add `link revolute { theta: q1, d: 0, a: 0.5, alpha: 0 deg, mass: 1.0 }`");
+        cx.error(
+            d.name.span(),
+            "a model needs at least one link: add `link revolute { theta: q1, d: 0, a: 0.5, alpha: 0 deg, mass: 1.0 }`",
+        );
     }
     if d.links.len() != d.coordinates.len() {
-        cx.error(d.name.span(), format!("{} links but {} coordinates: every joint moves exactly one coordinate", d.links.len(), d.coordinates.len()));
+        cx.error(
+            d.name.span(),
+            format!(
+                "{} links but {} coordinates: every joint moves exactly one coordinate",
+                d.links.len(),
+                d.coordinates.len()
+            ),
+        );
     }
     let coord_index = |id: &Ident| d.coordinates.iter().position(|c| c == id);
     let mut used = vec![false; d.coordinates.len()];
@@ -393,7 +442,13 @@ pub fn validate(d: Decl) -> syn::Result<Model> {
             "revolute" => JointKind::Revolute,
             "prismatic" => JointKind::Prismatic,
             k => {
-                cx.error(l.kind.span(), format!("unknown joint `{k}`: write `link revolute {{ .. }}` or `link prismatic {{ .. }}`{}", suggest(k, ["revolute", "prismatic"])));
+                cx.error(
+                    l.kind.span(),
+                    format!(
+                        "unknown joint `{k}`: write `link revolute {{ .. }}` or `link prismatic {{ .. }}`{}",
+                        suggest(k, ["revolute", "prismatic"])
+                    ),
+                );
                 continue;
             }
         };
@@ -408,7 +463,10 @@ pub fn validate(d: Decl) -> syn::Result<Model> {
             Some(Ex::Name(id)) if coord_index(&id).is_some() => {
                 let c = coord_index(&id).unwrap();
                 if used[c] {
-                    cx.error(id.span(), format!("coordinate `{id}` already moves another joint: each joint has its own coordinate"));
+                    cx.error(
+                        id.span(),
+                        format!("coordinate `{id}` already moves another joint: each joint has its own coordinate"),
+                    );
                 }
                 used[c] = true;
                 c
@@ -470,7 +528,12 @@ pub fn validate(d: Decl) -> syn::Result<Model> {
         let lits: Option<Vec<f64>> = std::iter::once(&mass).chain(inertia.iter()).map(Ex::literal).collect();
         if let (Some(v), false) = (lits, allow) {
             if let Some(problem) = inertia_problem(v[0], [v[1], v[2], v[3], v[4], v[5], v[6]]) {
-                let at = f.map.get("inertia").map(|f| f.key.span()).or_else(|| f.map.get("mass").map(|f| f.key.span())).unwrap_or(span);
+                let at = f
+                    .map
+                    .get("inertia")
+                    .map(|f| f.key.span())
+                    .or_else(|| f.map.get("mass").map(|f| f.key.span()))
+                    .unwrap_or(span);
                 cx.error(at, format!("{what}: {problem}; fix the data, or write `unphysical_inertia: allowed` if this is intended (e.g. a lumped inertia about the joint axis)"));
             }
         }
@@ -490,7 +553,11 @@ pub fn validate(d: Decl) -> syn::Result<Model> {
         for e in &p.position {
             names.check(&mut cx, e, Scope::Constant);
         }
-        points.push(Point { name: p.name.clone(), link: k.saturating_sub(1), position: [p.position[0].clone(), p.position[1].clone(), p.position[2].clone()] });
+        points.push(Point {
+            name: p.name.clone(),
+            link: k.saturating_sub(1),
+            position: [p.position[0].clone(), p.position[1].clone(), p.position[2].clone()],
+        });
     }
     let mut constraints = Vec::new();
     for c in &d.constraints {
@@ -504,7 +571,13 @@ pub fn validate(d: Decl) -> syn::Result<Model> {
     let independent: Vec<usize> = match &d.independent {
         None if m == 0 => (0..n).collect(),
         None => {
-            cx.error(d.name.span(), format!("{m} constraints on {n} coordinates: say which {} are independent with `independent {{ .. }}`", n.saturating_sub(m)));
+            cx.error(
+                d.name.span(),
+                format!(
+                    "{m} constraints on {n} coordinates: say which {} are independent with `independent {{ .. }}`",
+                    n.saturating_sub(m)
+                ),
+            );
             vec![]
         }
         Some((kw, list)) => {
@@ -516,7 +589,22 @@ pub fn validate(d: Decl) -> syn::Result<Model> {
                 match coord_index(id) {
                     Some(i) if out.contains(&i) => cx.error(id.span(), format!("`{id}` is listed twice")),
                     Some(i) => out.push(i),
-                    None => cx.error(id.span(), format!("`{id}` is not a coordinate{}", suggest(&id.to_string(), d.coordinates.iter().map(|c| c.to_string()).collect::<Vec<_>>().iter().map(String::as_str).collect::<Vec<_>>()))),
+                    None => cx.error(
+                        id.span(),
+                        format!(
+                            "`{id}` is not a coordinate{}",
+                            suggest(
+                                &id.to_string(),
+                                d.coordinates
+                                    .iter()
+                                    .map(|c| c.to_string())
+                                    .collect::<Vec<_>>()
+                                    .iter()
+                                    .map(String::as_str)
+                                    .collect::<Vec<_>>()
+                            )
+                        ),
+                    ),
                 }
             }
             out

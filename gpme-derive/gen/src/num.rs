@@ -29,6 +29,9 @@ fn gcd(mut a: i128, mut b: i128) -> i128 {
     a
 }
 
+// `add`/`mul`/`neg` are inherent on purpose: exact arithmetic with a float fallback is not the
+// total, overflow-free operation the `std::ops` traits promise.
+#[allow(clippy::should_implement_trait)]
 impl Num {
     pub const ZERO: Num = Num::Rat(0, 1);
     pub const ONE: Num = Num::Rat(1, 1);

@@ -328,7 +328,12 @@ impl Parse for Decl {
                     for f in parse_fields(&content)? {
                         match f.value {
                             Value::Expr(e) => d.params.push((f.key, e)),
-                            v => return Err(syn::Error::new(v.span(), "a parameter's default is a number, e.g. `a: 0.3`")),
+                            v => {
+                                return Err(syn::Error::new(
+                                    v.span(),
+                                    "a parameter's default is a number, e.g. `a: 0.3`",
+                                ))
+                            }
                         }
                     }
                 }
@@ -364,7 +369,10 @@ impl Parse for Decl {
                     input.parse::<Token![:]>()?;
                     let lhs = parse_expr(input)?;
                     input.parse::<Token![=]>().map_err(|e| {
-                        syn::Error::new(e.span(), "a constraint is an equation: write `lhs = rhs;`, e.g. `E.z - z_a = 0;`")
+                        syn::Error::new(
+                            e.span(),
+                            "a constraint is an equation: write `lhs = rhs;`, e.g. `E.z - z_a = 0;`",
+                        )
                     })?;
                     let rhs = parse_expr(input)?;
                     input.parse::<Token![;]>()?;

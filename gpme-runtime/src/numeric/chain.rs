@@ -122,7 +122,12 @@ impl Chain {
 
     /// Geometric Jacobian (linear rows, angular rows) of the point `p` (world) carried by link
     /// `link`.
-    pub fn point_jacobian(&self, poses: &[LinkPose], link: usize, p: &Vector3<f64>) -> (Vec<Vector3<f64>>, Vec<Vector3<f64>>) {
+    pub fn point_jacobian(
+        &self,
+        poses: &[LinkPose],
+        link: usize,
+        p: &Vector3<f64>,
+    ) -> (Vec<Vector3<f64>>, Vec<Vector3<f64>>) {
         let n = self.dof();
         let mut lin = vec![Vector3::zeros(); n];
         let mut ang = vec![Vector3::zeros(); n];

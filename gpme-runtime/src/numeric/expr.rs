@@ -109,7 +109,9 @@ impl Parser<'_, '_> {
             }
             Some(c) if c.is_ascii_digit() || c == b'.' => {
                 let start = self.i;
-                while self.i < self.s.len() && (self.s[self.i].is_ascii_digit() || matches!(self.s[self.i], b'.' | b'e' | b'E')) {
+                while self.i < self.s.len()
+                    && (self.s[self.i].is_ascii_digit() || matches!(self.s[self.i], b'.' | b'e' | b'E'))
+                {
                     if matches!(self.s[self.i], b'e' | b'E') && matches!(self.s.get(self.i + 1), Some(b'-' | b'+')) {
                         self.i += 1;
                     }
@@ -182,7 +184,8 @@ impl Jet {
         let mut h = vec![0.0; n * n];
         for i in 0..n {
             for j in 0..n {
-                h[i * n + j] = self.h[i * n + j] * o.v + o.h[i * n + j] * self.v + self.g[i] * o.g[j] + self.g[j] * o.g[i];
+                h[i * n + j] =
+                    self.h[i * n + j] * o.v + o.h[i * n + j] * self.v + self.g[i] * o.g[j] + self.g[j] * o.g[i];
             }
         }
         Jet { v: self.v * o.v, g: self.g.iter().zip(&o.g).map(|(a, b)| a * o.v + b * self.v).collect(), h }
@@ -191,7 +194,11 @@ impl Jet {
 
 impl Expr {
     /// Parses `text`; `resolve` maps a name to a variable index (`Ok`) or a constant (`Err`).
-    pub fn parse(text: &str, vars: usize, resolve: &dyn Fn(&str) -> Option<Result<usize, f64>>) -> Result<Expr, ParseError> {
+    pub fn parse(
+        text: &str,
+        vars: usize,
+        resolve: &dyn Fn(&str) -> Option<Result<usize, f64>>,
+    ) -> Result<Expr, ParseError> {
         let mut p = Parser { s: text.as_bytes(), i: 0, resolve };
         let root = p.expr()?;
         if p.peek().is_some() {
@@ -201,7 +208,11 @@ impl Expr {
     }
 
     /// Parses `lhs = rhs` as `lhs - rhs`.
-    pub fn parse_equation(text: &str, vars: usize, resolve: &dyn Fn(&str) -> Option<Result<usize, f64>>) -> Result<Expr, ParseError> {
+    pub fn parse_equation(
+        text: &str,
+        vars: usize,
+        resolve: &dyn Fn(&str) -> Option<Result<usize, f64>>,
+    ) -> Result<Expr, ParseError> {
         let Some(eq) = text.find('=') else {
             return Err(ParseError { at: 0, message: "a constraint is an equation `lhs = rhs`".into() });
         };

@@ -40,9 +40,11 @@ fn num(v: &Value, path: &str) -> Result<f64, LoadError> {
 
 fn vec3(v: &Value, path: &str) -> Result<Vector3<f64>, LoadError> {
     match v.as_array() {
-        Some(a) if a.len() == 3 => {
-            Ok(Vector3::new(num(&a[0], &format!("{path}[0]"))?, num(&a[1], &format!("{path}[1]"))?, num(&a[2], &format!("{path}[2]"))?))
-        }
+        Some(a) if a.len() == 3 => Ok(Vector3::new(
+            num(&a[0], &format!("{path}[0]"))?,
+            num(&a[1], &format!("{path}[1]"))?,
+            num(&a[2], &format!("{path}[2]"))?,
+        )),
         _ => err(path, "expected an array of three numbers"),
     }
 }
@@ -62,7 +64,8 @@ fn angle_or_coord(j: &Value, key: &str, path: &str) -> Result<Result<f64, String
 impl NumericModel {
     /// Parses a model file's text.
     pub fn from_json_str(text: &str) -> Result<NumericModel, LoadError> {
-        let v: Value = serde_json::from_str(text).map_err(|e| LoadError { path: String::new(), message: format!("not valid JSON: {e}") })?;
+        let v: Value = serde_json::from_str(text)
+            .map_err(|e| LoadError { path: String::new(), message: format!("not valid JSON: {e}") })?;
         NumericModel::from_json(&v)
     }
 
@@ -77,7 +80,9 @@ impl NumericModel {
             Some(g) => vec3(g, "gravity")?,
             None => Vector3::new(0.0, 0.0, -9.81),
         };
-        let Some(jv) = v.get("joints").and_then(Value::as_array) else { return err("joints", "missing array of joints") };
+        let Some(jv) = v.get("joints").and_then(Value::as_array) else {
+            return err("joints", "missing array of joints");
+        };
         if jv.is_empty() {
             return err("joints", "a model needs at least one joint");
         }
@@ -102,8 +107,12 @@ impl NumericModel {
             let (coord, theta, d) = match (kind, theta, d) {
                 (JointKind::Revolute, Err(c), Ok(d)) => (c, 0.0, d),
                 (JointKind::Prismatic, Ok(t), Err(c)) => (c, t, 0.0),
-                (JointKind::Revolute, ..) => return err(&path, "a revolute joint has `theta` = its coordinate's name and a numeric `d`"),
-                (JointKind::Prismatic, ..) => return err(&path, "a prismatic joint has `d` = its coordinate's name and a numeric `theta`"),
+                (JointKind::Revolute, ..) => {
+                    return err(&path, "a revolute joint has `theta` = its coordinate's name and a numeric `d`")
+                }
+                (JointKind::Prismatic, ..) => {
+                    return err(&path, "a prismatic joint has `d` = its coordinate's name and a numeric `theta`")
+                }
             };
             if coordinates.len() <= i {
                 coordinates.push(coord.clone());
@@ -139,14 +148,19 @@ impl NumericModel {
                 if link == 0 || link > n {
                     return err(&path, format!("`link` must be 1 to {n}"));
                 }
-                let position = p.get("position").map(|x| vec3(x, &format!("{path}.position"))).transpose()?.unwrap_or_else(Vector3::zeros);
+                let position = p
+                    .get("position")
+                    .map(|x| vec3(x, &format!("{path}.position")))
+                    .transpose()?
+                    .unwrap_or_else(Vector3::zeros);
                 points.push(NumericPoint { name: pname.clone(), link: link - 1, position });
             }
         }
 
         let mut constraints = Vec::new();
         if let Some(cs) = v.get("constraints").and_then(Value::as_object) {
-            let consts: Vec<(String, f64)> = cs.iter().filter_map(|(k, v)| v.as_f64().map(|x| (k.clone(), x))).collect();
+            let consts: Vec<(String, f64)> =
+                cs.iter().filter_map(|(k, v)| v.as_f64().map(|x| (k.clone(), x))).collect();
             let nv = 3 * points.len() + 1;
             let resolve = |name: &str| -> Option<Result<usize, f64>> {
                 if name == "t" {
@@ -189,7 +203,15 @@ impl NumericModel {
             None => (0..n).collect(),
         };
         if independent.len() + constraints.len() != n {
-            return err("independent", format!("{n} coordinates and {} constraints leave {} independent, but {} are listed", constraints.len(), n - constraints.len().min(n), independent.len()));
+            return err(
+                "independent",
+                format!(
+                    "{n} coordinates and {} constraints leave {} independent, but {} are listed",
+                    constraints.len(),
+                    n - constraints.len().min(n),
+                    independent.len()
+                ),
+            );
         }
         let tip = if constraints.is_empty() { None } else { (!points.is_empty()).then_some(0) };
         Ok(NumericModel { name, coordinates, chain, points, constraints, independent, tip })

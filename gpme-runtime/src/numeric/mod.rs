@@ -91,7 +91,13 @@ impl NumericModel {
         g
     }
 
-    fn inverse_dynamics_with(&self, q: &[f64], qd: &[f64], qdd: &[f64], base_acc: Vector3<f64>) -> (Vec<f64>, Vec<Wrench>) {
+    fn inverse_dynamics_with(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        base_acc: Vector3<f64>,
+    ) -> (Vec<f64>, Vec<Wrench>) {
         let poses = self.chain.poses(q);
         let motion = rnea::motion(&self.chain, &poses, q, qd, qdd, base_acc);
         rnea::forces(&self.chain, &poses, q, &motion)
@@ -132,7 +138,11 @@ impl NumericModel {
         let rc = p - poses[link].com;
         let (w, wd) = (motion.omega[link], motion.alpha[link]);
         let a = motion.com_acc[link] + wd.cross(&rc) + w.cross(&w.cross(&rc));
-        PointState { position: [p.x, p.y, p.z], jacobian: jv.iter().map(|c| [c.x, c.y, c.z]).collect(), drift: [a.x, a.y, a.z] }
+        PointState {
+            position: [p.x, p.y, p.z],
+            jacobian: jv.iter().map(|c| [c.x, c.y, c.z]).collect(),
+            drift: [a.x, a.y, a.z],
+        }
     }
 
     pub fn point(&self, k: usize, q: &[f64], qd: &[f64]) -> PointState {
@@ -205,6 +215,16 @@ pub struct ConstraintTerms {
 impl Joint {
     /// A joint with no offset; angles in radians.
     pub fn new(kind: JointKind, theta: f64, d: f64, a: f64, alpha: f64) -> Joint {
-        Joint { kind, theta, d, a, alpha, offset: 0.0, mass: 0.0, com: Vector3::zeros(), inertia: nalgebra::Matrix3::zeros() }
+        Joint {
+            kind,
+            theta,
+            d,
+            a,
+            alpha,
+            offset: 0.0,
+            mass: 0.0,
+            com: Vector3::zeros(),
+            inertia: nalgebra::Matrix3::zeros(),
+        }
     }
 }

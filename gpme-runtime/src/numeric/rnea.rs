@@ -27,9 +27,17 @@ pub(crate) fn axis_anchor(chain: &Chain, poses: &[LinkPose], q: &[f64], l: usize
 }
 
 /// Forward pass. `base_acc` is the acceleration of the base (`-gravity` to include gravity).
-pub fn motion(chain: &Chain, poses: &[LinkPose], q: &[f64], qd: &[f64], qdd: &[f64], base_acc: Vector3<f64>) -> LinkMotion {
+pub fn motion(
+    chain: &Chain,
+    poses: &[LinkPose],
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    base_acc: Vector3<f64>,
+) -> LinkMotion {
     let n = chain.dof();
-    let mut m = LinkMotion { omega: Vec::with_capacity(n), alpha: Vec::with_capacity(n), com_acc: Vec::with_capacity(n) };
+    let mut m =
+        LinkMotion { omega: Vec::with_capacity(n), alpha: Vec::with_capacity(n), com_acc: Vec::with_capacity(n) };
     let (mut w, mut wd) = (Vector3::zeros(), Vector3::zeros());
     // Reference point of the previous body and its acceleration.
     let (mut ref_p, mut ref_a) = (Vector3::zeros(), base_acc);

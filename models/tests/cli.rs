@@ -1,0 +1,95 @@
+//! The `gpme` binary: output shape, and bad input as one line with exit code 2.
+
+use std::process::Command;
+
+fn gpme(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_gpme")).args(args).output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+fn states_file(name: &str, text: &str) -> String {
+    let p = std::env::temp_dir().join(format!("gpme-cli-{}-{name}.json", std::process::id()));
+    std::fs::write(&p, text).unwrap();
+    p.to_string_lossy().into_owned()
+}
+
+#[test]
+fn list_names_every_model() {
+    let (code, out, _) = gpme(&["list"]);
+    assert_eq!(code, 0);
+    for name in ["paper_4link", "puma560", "planar_2r", "panda"] {
+        assert!(out.contains(name), "{out}");
+    }
+}
+
+#[test]
+fn eval_prints_every_key_and_agrees_with_numeric() {
+    let f = states_file(
+        "ok",
+        r#"[{"q": [0.1, 4.5, 0.2, 0.3], "qd": [0.1, 0.2, -0.3, 0.1], "qdd": [1, 0, 0, 0]}, {"q": [0, 4.7, 0, 0.3], "qd": [0, 0, 0, 0]}]"#,
+    );
+    let (code, out, err) = gpme(&["eval", "paper_4link", "--states", &f]);
+    assert_eq!(code, 0, "{err}");
+    let (code, num, err) = gpme(&["eval", "paper_4link", "--states", &f, "--numeric"]);
+    assert_eq!(code, 0, "{err}");
+    let g: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let n: serde_json::Value = serde_json::from_str(&num).unwrap();
+    assert_eq!(g.as_array().unwrap().len(), 2);
+    let keys = [
+        "mass_matrix",
+        "coriolis",
+        "gravity",
+        "tip",
+        "tip_jacobian",
+        "tip_drift",
+        "constraint_jacobian",
+        "constraint_bias",
+        "joint_torques",
+        "joint_normal_forces",
+        "kinetic_energy",
+        "potential_energy",
+    ];
+    for k in keys {
+        assert!(g[0].get(k).is_some(), "missing {k}");
+    }
+    assert_eq!(g[0]["mass_matrix"].as_array().unwrap().len(), 4);
+    assert_eq!(g[0]["constraint_jacobian"].as_array().unwrap().len(), 2);
+    let (a, b) = (g[0]["kinetic_energy"].as_f64().unwrap(), n[0]["kinetic_energy"].as_f64().unwrap());
+    assert!((a - b).abs() < 1e-12 * a.abs().max(1.0), "{a} vs {b}");
+}
+
+#[test]
+fn eval_loads_a_model_file() {
+    let f = states_file("puma", r#"[{"q": [0, 0.5, 0, 0, 0, 0], "qd": [0, 0, 0, 0, 0, 0]}]"#);
+    let model = concat!(env!("CARGO_MANIFEST_DIR"), "/data/puma560.json");
+    let (code, out, err) = gpme(&["eval", model, "--states", &f]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("joint_torques"));
+}
+
+#[test]
+fn bad_input_is_one_line_and_exit_2() {
+    let good = states_file("good", r#"[{"q": [0, 4.7, 0, 0.3], "qd": [0, 0, 0, 0]}]"#);
+    let short = states_file("short", r#"[{"q": [0, 4.7], "qd": [0, 0, 0, 0]}]"#);
+    let nonfinite = states_file("nonfinite", r#"[{"q": [0, 4.7, 0, "x"], "qd": [0, 0, 0, 0]}]"#);
+    let broken = states_file("broken", "[{");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["eval", "paper4link", "--states", &good], "did you mean `paper_4link`"),
+        (vec!["eval", "paper_4link", "--states", "/nonexistent/states.json"], "cannot read states file"),
+        (vec!["eval", "paper_4link", "--states", &short], "has 2 entries"),
+        (vec!["eval", "paper_4link", "--states", &nonfinite], "not a finite number"),
+        (vec!["eval", "paper_4link", "--states", &broken], "not valid JSON"),
+        (vec!["frobnicate"], "unrecognized subcommand"),
+    ];
+    for (args, expect) in cases {
+        let (code, out, err) = gpme(&args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(out.is_empty(), "{args:?} printed {out}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(expect), "{args:?}: {err}");
+    }
+}

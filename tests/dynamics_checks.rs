@@ -1,0 +1,186 @@
+//! Checks of generated models on their own: finite differences, symmetry and definiteness of M,
+//! energy, and the planar arm's textbook closed form.
+
+use gpme::runtime::{Model, PointKinematics, Terms};
+use gpme_models::{panda, paper_4link, planar_2r, puma560};
+use gpme_tests::{rel_diff, Rng};
+use nalgebra::DMatrix;
+
+fn arr<const N: usize>(v: &[f64]) -> [f64; N] {
+    std::array::from_fn(|i| v[i])
+}
+
+/// C against central differences of the position, d against differences of C qd along qd.
+fn check_point<const N: usize, const M: usize>(model: &impl Model<N, M>, seed: u64) {
+    let mut rng = Rng::new(seed);
+    let h = 1e-6;
+    for _ in 0..50 {
+        let q: [f64; N] = arr(&rng.vec(N, -2.0, 2.0));
+        let qd: [f64; N] = arr(&rng.vec(N, -1.0, 1.0));
+        let mut p = PointKinematics::<N>::default();
+        model.tip(&q, &qd, &mut p);
+        let at = |q: &[f64; N]| {
+            let mut o = PointKinematics::<N>::default();
+            model.tip(q, &qd, &mut o);
+            o
+        };
+        for i in 0..N {
+            let (mut qp, mut qm) = (q, q);
+            qp[i] += h;
+            qm[i] -= h;
+            let (a, b) = (at(&qp), at(&qm));
+            for r in 0..3 {
+                let fd = (a.position[r] - b.position[r]) / (2.0 * h);
+                assert!((fd - p.jacobian[r][i]).abs() < 1e-7, "C[{r}][{i}]: {} vs difference {fd}", p.jacobian[r][i]);
+            }
+        }
+        // d = sum_i d(C qd)/dq_i qd_i: the derivative of C qd along the direction qd.
+        let cq = |o: &PointKinematics<N>, r: usize| (0..N).map(|i| o.jacobian[r][i] * qd[i]).sum::<f64>();
+        let qp: [f64; N] = std::array::from_fn(|i| q[i] + h * qd[i]);
+        let qm: [f64; N] = std::array::from_fn(|i| q[i] - h * qd[i]);
+        let (a, b) = (at(&qp), at(&qm));
+        for r in 0..3 {
+            let fd = (cq(&a, r) - cq(&b, r)) / (2.0 * h);
+            assert!((fd - p.drift[r]).abs() < 1e-6 * (1.0 + fd.abs()), "d[{r}]: {} vs difference {fd}", p.drift[r]);
+        }
+    }
+}
+
+/// M symmetric positive definite and 0.5 qd' M qd equal to the kinetic energy.
+fn check_mass<const N: usize, const M: usize>(model: &impl Model<N, M>, seed: u64) {
+    let mut rng = Rng::new(seed);
+    for _ in 0..100 {
+        let q: [f64; N] = arr(&rng.vec(N, -3.0, 3.0));
+        let qd: [f64; N] = arr(&rng.vec(N, -2.0, 2.0));
+        let mut m = [[0.0; N]; N];
+        model.mass_matrix(&q, &mut m);
+        let dm = DMatrix::from_fn(N, N, |i, j| m[i][j]);
+        assert!((&dm - dm.transpose()).amax() <= 1e-14 * dm.amax(), "M not symmetric");
+        assert!(dm.clone().cholesky().is_some(), "M not positive definite at {q:?}");
+        let quad: f64 = (0..N).map(|i| (0..N).map(|j| 0.5 * qd[i] * m[i][j] * qd[j]).sum::<f64>()).sum();
+        let ke = model.kinetic_energy(&q, &qd);
+        assert!((quad - ke).abs() <= 1e-12 * ke.abs().max(1e-12), "0.5 qd'M qd = {quad} but E_k = {ke}");
+    }
+}
+
+/// g is the gradient of the potential energy.
+fn check_gravity<const N: usize, const M: usize>(model: &impl Model<N, M>, seed: u64) {
+    let mut rng = Rng::new(seed);
+    for _ in 0..30 {
+        let q: [f64; N] = arr(&rng.vec(N, -3.0, 3.0));
+        let mut g = [0.0; N];
+        model.gravity(&q, &mut g);
+        for i in 0..N {
+            let (mut qp, mut qm) = (q, q);
+            qp[i] += 1e-6;
+            qm[i] -= 1e-6;
+            let fd = (model.potential_energy(&qp) - model.potential_energy(&qm)) / 2e-6;
+            assert!((fd - g[i]).abs() < 1e-6 * (1.0 + fd.abs()), "g[{i}] = {} but dE_p/dq = {fd}", g[i]);
+        }
+    }
+}
+
+#[test]
+fn point_jacobians_and_drifts_match_finite_differences() {
+    check_point(&paper_4link::Model::default(), 21);
+    check_point(&puma560::Model::default(), 22);
+    check_point(&planar_2r::Model::default(), 23);
+    check_point(&panda::Model::default(), 24);
+}
+
+#[test]
+fn mass_matrices_are_spd_and_give_the_kinetic_energy() {
+    check_mass(&paper_4link::Model::default(), 31);
+    check_mass(&puma560::Model::default(), 32);
+    check_mass(&planar_2r::Model::default(), 33);
+    check_mass(&panda::Model::default(), 34);
+}
+
+#[test]
+fn gravity_is_the_gradient_of_the_potential() {
+    check_gravity(&paper_4link::Model::default(), 41);
+    check_gravity(&puma560::Model::default(), 42);
+    check_gravity(&planar_2r::Model::default(), 43);
+    check_gravity(&panda::Model::default(), 44);
+}
+
+#[test]
+fn constraint_rows_and_bias_match_finite_differences() {
+    let model = paper_4link::Model::default();
+    let mut rng = Rng::new(51);
+    let h = 1e-6;
+    for _ in 0..50 {
+        let q: [f64; 4] = arr(&rng.vec(4, -2.0, 2.0));
+        let qd: [f64; 4] = arr(&rng.vec(4, -1.0, 1.0));
+        let mut t = Terms::<4, 2>::default();
+        model.terms(&q, &qd, 0.0, &mut t);
+        let phi = |q: &[f64; 4]| {
+            let mut o = [0.0; 2];
+            model.constraints(q, 0.0, &mut o);
+            o
+        };
+        for i in 0..4 {
+            let (mut qp, mut qm) = (q, q);
+            qp[i] += h;
+            qm[i] -= h;
+            let (a, b) = (phi(&qp), phi(&qm));
+            for k in 0..2 {
+                let fd = (a[k] - b[k]) / (2.0 * h);
+                assert!((fd - t.a[k][i]).abs() < 1e-6 * (1.0 + fd.abs()), "A[{k}][{i}] = {} vs {fd}", t.a[k][i]);
+            }
+        }
+        // b = d/dt(A) qd along the motion: second difference of Phi along qd.
+        let qp: [f64; 4] = std::array::from_fn(|i| q[i] + 1e-4 * qd[i]);
+        let qm: [f64; 4] = std::array::from_fn(|i| q[i] - 1e-4 * qd[i]);
+        let (p0, pp, pm) = (phi(&q), phi(&qp), phi(&qm));
+        for k in 0..2 {
+            let fd = (pp[k] - 2.0 * p0[k] + pm[k]) / 1e-8;
+            assert!((fd - t.b[k]).abs() < 1e-5 * (1.0 + fd.abs()), "b[{k}] = {} vs {fd}", t.b[k]);
+        }
+    }
+}
+
+/// The textbook planar 2R arm (uniform rods, centres at mid-length), with non-default parameters.
+#[test]
+fn planar_2r_matches_closed_form() {
+    let mut model = planar_2r::Model::default();
+    let (m1, m2, l1, l2, g0) = (2.3, 1.1, 0.9, 0.6, 9.7);
+    for (name, v) in [("m1", m1), ("m2", m2), ("l1", l1), ("l2", l2), ("g0", g0)] {
+        model.set_param(name, v).unwrap();
+    }
+    assert!(model.set_param("l3", 1.0).is_err());
+    let (r1, r2) = (l1 / 2.0, l2 / 2.0);
+    let (i1, i2) = (m1 * l1 * l1 / 12.0, m2 * l2 * l2 / 12.0);
+    let mut rng = Rng::new(61);
+    for _ in 0..100 {
+        let q: [f64; 2] = arr(&rng.vec(2, -3.0, 3.0));
+        let qd: [f64; 2] = arr(&rng.vec(2, -2.0, 2.0));
+        let (c2, s2) = (q[1].cos(), q[1].sin());
+        let m11 = i1 + i2 + m1 * r1 * r1 + m2 * (l1 * l1 + r2 * r2 + 2.0 * l1 * r2 * c2);
+        let m12 = i2 + m2 * (r2 * r2 + l1 * r2 * c2);
+        let m22 = i2 + m2 * r2 * r2;
+        let hh = -m2 * l1 * r2 * s2;
+        let h = [hh * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]), -hh * qd[0] * qd[0]];
+        let g = [
+            (m1 * r1 + m2 * l1) * g0 * q[0].cos() + m2 * r2 * g0 * (q[0] + q[1]).cos(),
+            m2 * r2 * g0 * (q[0] + q[1]).cos(),
+        ];
+        let mut t = Terms::<2, 0>::default();
+        model.terms(&q, &qd, 0.0, &mut t);
+        assert!(rel_diff(&[t.mass[0][0], t.mass[0][1], t.mass[1][0], t.mass[1][1]], &[m11, m12, m12, m22]) < 1e-13);
+        assert!(rel_diff(&t.coriolis, &h) < 1e-12, "h {:?} vs {h:?}", t.coriolis);
+        assert!(rel_diff(&t.gravity, &g) < 1e-12, "g {:?} vs {g:?}", t.gravity);
+    }
+}
+
+#[test]
+fn structural_zeros_are_exact() {
+    // alpha = 90 deg must fold to exact 0 and 1: the paper model's T1 has exact zeros.
+    let model = paper_4link::Model::default();
+    let mut t = [[[f64::NAN; 4]; 4]; 4];
+    model.transforms(&[0.7, 0.1, 0.2, 0.3], &mut t);
+    assert_eq!(t[0][0][1], 0.0);
+    assert_eq!(t[0][2][1], 1.0);
+    assert_eq!(t[0][2][2], 0.0);
+    assert!(paper_4link::INFO.equations.contains("T1[2][1] = 1\n"));
+}
