@@ -1,1 +1,92 @@
-fn main() {}
+//! One evaluation of M, h, g, A and b: generated code against the numeric path, in one run; and
+//! the macro's expansion time for every model.
+//!
+//! `cargo bench -p gpme-models --bench terms`
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use gpme::runtime::numeric::NumericModel;
+use gpme::{Model, Terms};
+use gpme_models::registry;
+
+fn states<const N: usize>(count: usize) -> Vec<([f64; N], [f64; N])> {
+    let mut x = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        (x >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
+    };
+    (0..count).map(|_| (std::array::from_fn(|_| next()), std::array::from_fn(|_| next()))).collect()
+}
+
+fn terms<const N: usize, const M: usize>(c: &mut Criterion, name: &str, model: &impl Model<N, M>) {
+    let numeric = NumericModel::from_json_str(registry::data_json(name).unwrap()).unwrap();
+    let xs = states::<N>(64);
+    let mut g = c.benchmark_group(format!("terms/{name}"));
+    g.bench_function("generated", |b| {
+        let mut out = Terms::<N, M>::default();
+        let mut k = 0;
+        b.iter(|| {
+            let (q, qd) = &xs[k % xs.len()];
+            k += 1;
+            model.terms(black_box(q), black_box(qd), 0.0, &mut out);
+            black_box(&out);
+        })
+    });
+    g.bench_function("numeric", |b| {
+        let mut k = 0;
+        b.iter(|| {
+            let (q, qd) = &xs[k % xs.len()];
+            k += 1;
+            let m = numeric.mass_matrix(black_box(q));
+            let h = numeric.coriolis(q, qd);
+            let gr = numeric.gravity(q);
+            let c = numeric.constraint_terms(q, qd, 0.0);
+            black_box((m, h, gr, c));
+        })
+    });
+    g.finish();
+}
+
+/// The declaration tokens inside `gpme::gpme_model! { .. }` of a model's source file.
+fn declaration(source: &str) -> proc_macro2::TokenStream {
+    let file = syn::parse_file(source).unwrap();
+    file.items
+        .iter()
+        .find_map(|i| match i {
+            syn::Item::Macro(m) => Some(m.mac.tokens.clone()),
+            _ => None,
+        })
+        .unwrap()
+}
+
+fn expansion(c: &mut Criterion) {
+    let sources = [
+        ("paper_4link", include_str!("../src/robots/paper_4link.rs")),
+        ("puma560", include_str!("../src/robots/puma560.rs")),
+        ("planar_2r", include_str!("../src/robots/planar_2r.rs")),
+        ("panda", include_str!("../src/robots/panda.rs")),
+    ];
+    let mut g = c.benchmark_group("expand");
+    g.sample_size(10);
+    for (name, src) in sources {
+        let tokens = declaration(src);
+        g.bench_function(name, |b| b.iter(|| black_box(gpme_gen::expand(tokens.clone()))));
+    }
+    g.finish();
+}
+
+fn all(c: &mut Criterion) {
+    terms(c, "paper_4link", &gpme_models::paper_4link::Model::default());
+    terms(c, "puma560", &gpme_models::puma560::Model::default());
+    expansion(c);
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default()
+        .warm_up_time(std::time::Duration::from_secs(1))
+        .measurement_time(std::time::Duration::from_secs(3));
+    targets = all
+}
+criterion_main!(benches);
