@@ -184,3 +184,46 @@ fn structural_zeros_are_exact() {
     assert_eq!(t[0][2][2], 0.0);
     assert!(paper_4link::INFO.equations.contains("T1[2][1] = 1\n"));
 }
+
+gpme::gpme_model! {
+    /// A rheonomic test case: the planar arm's tip x programmed as a function of time.
+    pub mod moving_target {
+        gravity: [0, -9.81, 0];
+        params { amp: 0.2 }
+        coordinates { q1, q2 }
+        link revolute { theta: q1, a: 1.0, alpha: 0 deg, mass: 1.0, com: [-0.5, 0, 0], inertia: { yy: 0.08, zz: 0.08 } }
+        link revolute { theta: q2, a: 0.7, alpha: 0 deg, mass: 0.8, com: [-0.35, 0, 0], inertia: { yy: 0.03, zz: 0.03 } }
+        point tip: link 2, [0, 0, 0];
+        constraint track: tip.x = 0.5 + amp * sin(3 * t) + q2^2 / 10;
+        independent { q1 }
+    }
+}
+
+/// Phi_t and b of a constraint that depends on t (and on q directly) against differences of Phi
+/// along the motion (q + qd s, t + s): dPhi/ds = A qd + Phi_t, d2Phi/ds2 = b at qdd = 0.
+#[test]
+fn time_dependent_constraint_terms_match_finite_differences() {
+    let model = moving_target::Model::default();
+    let mut rng = Rng::new(71);
+    for _ in 0..50 {
+        let q: [f64; 2] = arr(&rng.vec(2, -2.0, 2.0));
+        let qd: [f64; 2] = arr(&rng.vec(2, -1.0, 1.0));
+        let t = rng.uniform(0.0, 2.0);
+        let phi = |s: f64| {
+            let mut o = [0.0; 1];
+            model.constraints(&[q[0] + s * qd[0], q[1] + s * qd[1]], t + s, &mut o);
+            o[0]
+        };
+        let (mut a, mut phi_t, mut b) = ([[0.0; 2]; 1], [0.0; 1], [0.0; 1]);
+        model.constraint_jacobian(&q, t, &mut a, &mut phi_t);
+        model.constraint_bias(&q, &qd, t, &mut b);
+        let h = 1e-4;
+        let d1 = (phi(h) - phi(-h)) / (2.0 * h);
+        let d2 = (phi(h) - 2.0 * phi(0.0) + phi(-h)) / (h * h);
+        let rate = a[0][0] * qd[0] + a[0][1] * qd[1] + phi_t[0];
+        assert!((d1 - rate).abs() < 1e-7, "dPhi/dt {rate} vs {d1}");
+        assert!((d2 - b[0]).abs() < 1e-5 * (1.0 + d2.abs()), "b {} vs {d2}", b[0]);
+        // Phi = tip.x - 0.5 - amp sin(3t) - q2^2/10, so Phi_t = -3 amp cos(3t) exactly.
+        assert!((phi_t[0] + 0.6 * (3.0 * t).cos()).abs() < 1e-14, "Phi_t {}", phi_t[0]);
+    }
+}
