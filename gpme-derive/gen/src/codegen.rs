@@ -338,7 +338,7 @@ fn tip_point(model: &Model) -> Option<usize> {
 
 /// Kinematics of the origin of the last link frame, for models without a constrained point.
 fn last_frame_origin(eq: &Equations) -> TokenStream {
-    // Built in a scratch copy of the arena's view: the origin is the translation of T^(n).
+    // The origin is the translation of T^(n); its C and d were derived with the other points.
     let t = eq.transforms.last().expect("at least one link");
     let n = eq.n;
     let mut outs = Vec::new();

@@ -100,7 +100,7 @@ impl NumericModel {
     ) -> (Vec<f64>, Vec<Wrench>) {
         let poses = self.chain.poses(q);
         let motion = rnea::motion(&self.chain, &poses, q, qd, qdd, base_acc);
-        rnea::forces(&self.chain, &poses, q, &motion)
+        rnea::forces(&self.chain, &poses, &motion)
     }
 
     /// `M qdd + h + g` and the joint wrenches, by Newton-Euler with gravity.

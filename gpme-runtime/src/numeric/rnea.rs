@@ -55,8 +55,6 @@ pub fn motion(
             JointKind::Prismatic => {
                 // The slider's point at the anchor moves along the axis relative to link l-1.
                 a_o += z * qdd[l] + 2.0 * w.cross(&(z * qd[l]));
-                // Then measure from the slider's own point at the anchor: it is displaced by q z,
-                // which `poses[l].com - o` already contains.
             }
         }
         let rc = poses[l].com - o;
@@ -71,7 +69,7 @@ pub fn motion(
 }
 
 /// Backward pass: torques (or forces) at every joint and the joint wrenches in joint frames.
-pub fn forces(chain: &Chain, poses: &[LinkPose], q: &[f64], motion: &LinkMotion) -> (Vec<f64>, Vec<Wrench>) {
+pub fn forces(chain: &Chain, poses: &[LinkPose], motion: &LinkMotion) -> (Vec<f64>, Vec<Wrench>) {
     let n = chain.dof();
     let mut tau = vec![0.0; n];
     let mut wrenches = vec![Wrench::default(); n];
@@ -95,6 +93,5 @@ pub fn forces(chain: &Chain, poses: &[LinkPose], q: &[f64], motion: &LinkMotion)
         n_next = nm;
         o_next = o;
     }
-    let _ = q;
     (tau, wrenches)
 }
