@@ -13,7 +13,7 @@ use quote::{format_ident, quote};
 
 /// One generated function: its outputs (Rust place, printed name, node).
 struct Function {
-    name: &'static str,
+    name: String,
     outputs: Vec<(TokenStream, String, Id)>,
 }
 
@@ -58,17 +58,17 @@ fn functions(eq: &Equations, model: &Model) -> Vec<Function> {
             }
         }
     }
-    fs.push(Function { name: "transforms", outputs: transforms });
+    fs.push(Function { name: "transforms".into(), outputs: transforms });
     let mass: Vec<_> = (0..n)
         .flat_map(|i| (0..n).map(move |j| (i, j)))
         .map(|(i, j)| (quote! { out[#i][#j] }, format!("M[{i}][{j}]"), eq.mass[i][j]))
         .collect();
-    fs.push(Function { name: "mass_matrix", outputs: mass.clone() });
+    fs.push(Function { name: "mass_matrix".into(), outputs: mass });
     let vector = |name: &str, v: &[Id]| -> Vec<(TokenStream, String, Id)> {
         v.iter().enumerate().map(|(i, &id)| (quote! { out[#i] }, format!("{name}[{i}]"), id)).collect()
     };
-    fs.push(Function { name: "coriolis", outputs: vector("h", &eq.coriolis) });
-    fs.push(Function { name: "gravity", outputs: vector("g", &eq.gravity) });
+    fs.push(Function { name: "coriolis".into(), outputs: vector("h", &eq.coriolis) });
+    fs.push(Function { name: "gravity".into(), outputs: vector("g", &eq.gravity) });
     let mut terms = Vec::new();
     for (i, j) in (0..n).flat_map(|i| (0..n).map(move |j| (i, j))) {
         terms.push((quote! { out.mass[#i][#j] }, format!("M[{i}][{j}]"), eq.mass[i][j]));
@@ -88,8 +88,8 @@ fn functions(eq: &Equations, model: &Model) -> Vec<Function> {
     for k in 0..m {
         terms.push((quote! { out.b[#k] }, format!("b[{k}]"), eq.b[k]));
     }
-    fs.push(Function { name: "terms", outputs: terms });
-    fs.push(Function { name: "constraints", outputs: vector("Phi", &eq.phi) });
+    fs.push(Function { name: "terms".into(), outputs: terms });
+    fs.push(Function { name: "constraints".into(), outputs: vector("Phi", &eq.phi) });
     let mut jac = Vec::new();
     for k in 0..m {
         for i in 0..n {
@@ -97,8 +97,8 @@ fn functions(eq: &Equations, model: &Model) -> Vec<Function> {
         }
         jac.push((quote! { phi_t[#k] }, format!("Phi_t[{k}]"), eq.phi_t[k]));
     }
-    fs.push(Function { name: "constraint_jacobian", outputs: jac });
-    fs.push(Function { name: "constraint_bias", outputs: vector("b", &eq.b) });
+    fs.push(Function { name: "constraint_jacobian".into(), outputs: jac });
+    fs.push(Function { name: "constraint_bias".into(), outputs: vector("b", &eq.b) });
     for (k, p) in eq.points.iter().enumerate() {
         let name = model.points[k].name.to_string();
         let mut outs = Vec::new();
@@ -113,11 +113,11 @@ fn functions(eq: &Equations, model: &Model) -> Vec<Function> {
         for r in 0..3 {
             outs.push((quote! { out.drift[#r] }, format!("{name}.d[{r}]"), p.drift[r]));
         }
-        fs.push(Function { name: Box::leak(format!("point_{name}").into_boxed_str()), outputs: outs });
+        fs.push(Function { name: format!("point_{name}"), outputs: outs });
     }
-    fs.push(Function { name: "kinetic_energy", outputs: vec![(quote! { out }, "E_k".into(), eq.kinetic)] });
-    fs.push(Function { name: "potential_energy", outputs: vec![(quote! { out }, "E_p".into(), eq.potential)] });
-    fs.push(Function { name: "inverse_dynamics", outputs: vector("tau", &eq.torques) });
+    fs.push(Function { name: "kinetic_energy".into(), outputs: vec![(quote! { out }, "E_k".into(), eq.kinetic)] });
+    fs.push(Function { name: "potential_energy".into(), outputs: vec![(quote! { out }, "E_p".into(), eq.potential)] });
+    fs.push(Function { name: "inverse_dynamics".into(), outputs: vector("tau", &eq.torques) });
     let mut wr = Vec::new();
     for (i, w) in eq.wrenches.iter().enumerate() {
         for r in 0..3 {
@@ -127,7 +127,7 @@ fn functions(eq: &Equations, model: &Model) -> Vec<Function> {
             wr.push((quote! { out[#i].moment[#r] }, format!("n{}[{r}]", i + 1), w.moment[r]));
         }
     }
-    fs.push(Function { name: "joint_wrenches", outputs: wr });
+    fs.push(Function { name: "joint_wrenches".into(), outputs: wr });
     fs
 }
 
@@ -148,13 +148,13 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
         let (b, ops, t, l) = body(eq, &f);
         let ident = format_ident!("{}", f.name);
         let (adds, muls, divs, calls) = (ops.adds, ops.muls, ops.divs, ops.calls);
-        let fname = f.name;
+        let fname = f.name.as_str();
         ops_items.push(quote! {
             (#fname, ::gpme::runtime::OpCounts { adds: #adds, muls: #muls, divs: #divs, calls: #calls })
         });
         text.push_str(&format!("## {fname} ({adds} adds, {muls} muls, {divs} divs, {calls} calls)\n{t}\n"));
         latex.push_str(&format!("% {fname}\n\\begin{{aligned}}\n{l}\\end{{aligned}}\n\n"));
-        let sig = match f.name {
+        let sig = match f.name.as_str() {
             "transforms" => quote! { (p: &Params, q: &[f64; N], out: &mut [[[f64; 4]; 4]; N]) },
             "mass_matrix" => quote! { (p: &Params, q: &[f64; N], out: &mut [[f64; N]; N]) },
             "coriolis" => quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], out: &mut [f64; N]) },
@@ -177,7 +177,7 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
             }
             _ => quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], out: &mut ::gpme::runtime::PointKinematics<N>) },
         };
-        let is_scalar = matches!(f.name, "kinetic_energy" | "potential_energy");
+        let is_scalar = matches!(f.name.as_str(), "kinetic_energy" | "potential_energy");
         let doc = format!("Generated `{}`: {} operations after CSE.", f.name, ops.total());
         let item = if is_scalar {
             quote! {
@@ -354,7 +354,7 @@ fn last_frame_origin(eq: &Equations) -> TokenStream {
     for r in 0..3 {
         outs.push((quote! { out.drift[#r] }, format!("o.d[{r}]"), jd.drift[r]));
     }
-    let (b, ..) = body(eq, &Function { name: "last_frame_origin", outputs: outs });
+    let (b, ..) = body(eq, &Function { name: "last_frame_origin".into(), outputs: outs });
     quote! {
         /// Kinematics of the origin of the last link frame.
         #[allow(unused_variables, clippy::all)]

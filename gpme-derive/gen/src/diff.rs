@@ -4,7 +4,7 @@
 //! and shared too: the Jacobian of a point and the Jacobian of a constraint on that point use the
 //! same nodes.
 
-use crate::expr::{Arena, Func, Id, Node, SymKind};
+use crate::expr::{Arena, Func, Id, Node};
 use std::collections::HashMap;
 
 /// Memo of derivatives; keep one per arena for as long as derivatives are taken.
@@ -83,44 +83,12 @@ impl Differ {
         self.memo.insert((e, var), d);
         d
     }
-
-    /// The total time derivative of `e` along a motion: the sum over coordinates of
-    /// `de/dq_i qd_i + de/dqd_i qdd_i`, plus `de/dt`.
-    pub fn time_derivative(&mut self, a: &mut Arena, e: Id, n: usize) -> Id {
-        let mut terms = Vec::new();
-        for i in 0..n {
-            for (var, rate) in [(SymKind::Coord(i), SymKind::Vel(i)), (SymKind::Vel(i), SymKind::Acc(i))] {
-                if let Some(v) = a.find_sym(&var) {
-                    let d = self.diff(a, e, v);
-                    if !a.is_zero(d) {
-                        let name = rate_name(a, v);
-                        let r = a.sym(&name, rate);
-                        terms.push(a.mul(&[d, r]));
-                    }
-                }
-            }
-        }
-        if let Some(t) = a.find_sym(&SymKind::Time) {
-            terms.push(self.diff(a, e, t));
-        }
-        a.add(&terms)
-    }
-}
-
-/// `psi1` -> `psi1_dot` -> `psi1_ddot`: the printed name of a rate symbol.
-fn rate_name(a: &Arena, var: Id) -> String {
-    let Node::Sym(s) = *a.node(var) else { unreachable!("rates are taken of symbols") };
-    let name = &a.sym_info(s).0;
-    match name.strip_suffix("_dot") {
-        Some(base) => format!("{base}_ddot"),
-        None => format!("{name}_dot"),
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::expr::eval;
+    use crate::expr::{eval, SymKind};
 
     #[test]
     fn rules() {

@@ -1,7 +1,8 @@
 //! Stage 4, expressions: the terms of the paper's eq. (12) as arena expressions.
 //!
 //! The paper *defines* M, h and g by trace formulas (`m_ij = sum_l tr{T_i H T_j'}`); expanded
-//! symbolically those are several times larger than the same quantities computed by a recursion.
+//! symbolically and CSE'd, the Puma 560's come to about 4000 operations (SymEngine, as measured
+//! when the generator issue was written), against 864 here for M, h and g in one pass.
 //! So, as SYMORO does, the recursions themselves are evaluated on symbols: Newton-Euler (in the
 //! joint frames of [`crate::chain`]) gives h with `qdd = 0, g = 0`, the gravity terms with
 //! `qd = qdd = 0`, and the joint wrenches; M comes from the composite-rigid-body algorithm or from
@@ -434,7 +435,7 @@ type ConstraintParts = (Vec<Id>, Vec<Vec<Id>>, Vec<Id>, Vec<Id>);
 /// `b = sum_k dPhi/dX_k d_k + sum_uv d2Phi/dz_u dz_v zdot_u zdot_v`,
 /// which for the paper's ellipse is exactly its `u` and `v` (eq. 10) built on the point's `C`
 /// and `d`. Differentiating the substituted Phi instead repeats the chain's derivatives inside
-/// every term and costs several times more operations.
+/// every term: for the paper's model that took `b` from 301 to 193 operations.
 fn constraint_terms(
     a: &mut Arena,
     differ: &mut Differ,

@@ -81,7 +81,6 @@ fn prod_parts(a: &Arena, fs: &[Id]) -> Op {
     let mut coef = None;
     let mut negative = false;
     let mut num = Vec::new();
-    let den = Vec::new();
     for &f in fs {
         match a.node(f) {
             Node::Num(n) => {
@@ -94,7 +93,7 @@ fn prod_parts(a: &Arena, fs: &[Id]) -> Op {
             _ => num.push((f, 1)),
         }
     }
-    Op::Prod { negative, coef, num, den }
+    Op::Prod { negative, coef, num, den: vec![] }
 }
 
 /// The computation of node `id`, or `None` for a leaf (emitted inline).

@@ -21,10 +21,6 @@ pub fn v_add(a: &mut Arena, x: V3, y: V3) -> V3 {
     [a.add2(x[0], y[0]), a.add2(x[1], y[1]), a.add2(x[2], y[2])]
 }
 
-pub fn v_sub(a: &mut Arena, x: V3, y: V3) -> V3 {
-    [a.sub(x[0], y[0]), a.sub(x[1], y[1]), a.sub(x[2], y[2])]
-}
-
 pub fn v_scale(a: &mut Arena, k: Id, x: V3) -> V3 {
     [a.mul2(k, x[0]), a.mul2(k, x[1]), a.mul2(k, x[2])]
 }

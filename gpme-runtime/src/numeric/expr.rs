@@ -221,6 +221,19 @@ impl Expr {
         Ok(Expr { root: Node::Bin('-', Box::new(l.root), Box::new(r.root)), vars })
     }
 
+    /// Whether variable `var` occurs in the expression.
+    pub fn uses(&self, var: usize) -> bool {
+        fn go(n: &Node, var: usize) -> bool {
+            match n {
+                Node::Num(_) => false,
+                Node::Var(i) => *i == var,
+                Node::Neg(a) | Node::Pow(a, _) | Node::Call(_, a) => go(a, var),
+                Node::Bin(_, a, b) => go(a, var) || go(b, var),
+            }
+        }
+        go(&self.root, var)
+    }
+
     /// Value, gradient and Hessian at `x`.
     pub fn jet(&self, x: &[f64]) -> Jet {
         fn go(n: &Node, x: &[f64]) -> Jet {

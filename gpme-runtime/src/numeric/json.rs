@@ -213,7 +213,8 @@ impl NumericModel {
                 ),
             );
         }
-        let tip = if constraints.is_empty() { None } else { (!points.is_empty()).then_some(0) };
+        // The tip is the first point a constraint uses, as for generated models.
+        let tip = constraints.iter().find_map(|c| (0..points.len()).find(|&k| (0..3).any(|r| c.phi.uses(3 * k + r))));
         Ok(NumericModel { name, coordinates, chain, points, constraints, independent, tip })
     }
 }
