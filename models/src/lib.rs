@@ -14,3 +14,4 @@ pub use robots::planar_2r::planar_2r;
 pub use robots::puma560::puma560;
 
 pub mod registry;
+pub mod study;

@@ -1,0 +1,105 @@
+//! Drives: generalised forces applied at the joints, with the sign convention of the equations of
+//! motion `M qdd + h + g = Q` (a positive force pushes its coordinate towards larger values).
+//!
+//! The paper writes `Q = -(g + t + f)` with `t_dr^(3) = -s (psi_a - psi3)`; on `psi3` that is the
+//! restoring torque `+s (psi_a - psi3)`, which is what [`Drive::Spring`] applies. Read with the
+//! same sign, its `t_dr^(1) = 20 Nm` would act as -20 Nm on `psi1`; the study applies +20 Nm
+//! (the ellipse is symmetric, so only the direction of travel changes).
+
+use core::f64::consts::PI;
+
+/// A target as a function of time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Profile {
+    Constant(f64),
+    /// `from` before `at`, `to` from `at` on.
+    Step {
+        from: f64,
+        to: f64,
+        at: f64,
+    },
+    /// Linear from `from` at `t0` to `to` at `t1`, constant outside.
+    Ramp {
+        from: f64,
+        to: f64,
+        t0: f64,
+        t1: f64,
+    },
+    /// `from + (to - from) (1 - cos(pi (t - t0) / (t1 - t0))) / 2` on `[t0, t1]`, constant
+    /// outside: zero velocity at both ends.
+    CosineRamp {
+        from: f64,
+        to: f64,
+        t0: f64,
+        t1: f64,
+    },
+}
+
+impl Profile {
+    pub fn value(&self, t: f64) -> f64 {
+        match *self {
+            Profile::Constant(v) => v,
+            Profile::Step { from, to, at } => {
+                if t < at {
+                    from
+                } else {
+                    to
+                }
+            }
+            Profile::Ramp { from, to, t0, t1 } => from + (to - from) * unit(t, t0, t1),
+            Profile::CosineRamp { from, to, t0, t1 } => {
+                from + (to - from) * (1.0 - crate::math::cos(PI * unit(t, t0, t1))) / 2.0
+            }
+        }
+    }
+}
+
+fn unit(t: f64, t0: f64, t1: f64) -> f64 {
+    if t <= t0 {
+        0.0
+    } else if t >= t1 {
+        1.0
+    } else {
+        (t - t0) / (t1 - t0)
+    }
+}
+
+/// The drive of one joint.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum Drive {
+    #[default]
+    None,
+    /// A constant torque (revolute) or force (prismatic).
+    Constant(f64),
+    /// A flexible drive: `stiffness (target(t) - q) - damping qd`.
+    Spring { stiffness: f64, damping: f64, target: Profile },
+}
+
+impl Drive {
+    /// The generalised force at `(t, q, qd)` of the driven coordinate.
+    pub fn force(&self, t: f64, q: f64, qd: f64) -> f64 {
+        match *self {
+            Drive::None => 0.0,
+            Drive::Constant(f) => f,
+            Drive::Spring { stiffness, damping, target } => stiffness * (target.value(t) - q) - damping * qd,
+        }
+    }
+}
+
+/// Extra generalised forces supplied by the user, added to drives; must not allocate.
+pub trait Forces<const N: usize> {
+    /// Adds this force's contribution at `(t, q, qd)` to `out`.
+    fn add(&self, t: f64, q: &[f64; N], qd: &[f64; N], out: &mut [f64; N]);
+}
+
+/// No extra forces.
+impl<const N: usize> Forces<N> for () {
+    fn add(&self, _: f64, _: &[f64; N], _: &[f64; N], _: &mut [f64; N]) {}
+}
+
+/// Any closure `|t, q, qd, out|` that adds into `out`.
+impl<const N: usize, F: Fn(f64, &[f64; N], &[f64; N], &mut [f64; N])> Forces<N> for F {
+    fn add(&self, t: f64, q: &[f64; N], qd: &[f64; N], out: &mut [f64; N]) {
+        self(t, q, qd, out)
+    }
+}

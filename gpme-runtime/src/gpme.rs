@@ -1,0 +1,188 @@
+//! The generalised programmed motion equations, eq. (12) of the paper, and the equivalent
+//! Lagrange-multiplier form.
+//!
+//! With `q` split into independent `q_ic` and dependent `q_dc` coordinates (eq. 2-3) and the
+//! constraint rows `A qd + phi_t = 0` (eq. 10), the dependent velocities follow from the
+//! independent ones by `qd_dc = -K_dc^-1 K_ic qd_ic` (eq. 11), where `K_dc` and `K_ic` are the
+//! columns of `A` at the dependent and independent coordinates (the paper's `u` and `C3` rows;
+//! its "c12, c14" are the C3 entries, since eq. 10.2 uses C3). Writing `D = dqd_dc/dqd_ic`, the
+//! GPME are, for every independent `i`,
+//!
+//! `(M_i + sum_k M_k D_ki) qdd = F_i + sum_k F_k D_ki`,  with  `F = Q - h - g`,
+//!
+//! completed by the acceleration-level constraints `A qdd = -b` (eq. 10.3-10.4): one `N`-by-`N`
+//! system.
+//!
+//! Eq. (12) as printed also carries `sum_j qd_j dQ_j/dqd_i` next to `Q_i`. That term is not part
+//! of the GPME: for first-order constraints they are Maggi's projected Lagrange equations, in
+//! which the applied forces enter only as `Q`. Kept, it would count a viscous force twice (a
+//! damper `Q = -c qd` would add `-c qd` again and decay at `2c/m`); so only `Q` is used here, and
+//! a regression test checks that a one-joint damper decays at `c/m`.
+
+use crate::linalg::{Lu, Singular};
+use crate::Terms;
+
+/// `D[l][i] = d qd_(dependent l) / d qd_i` for independent coordinates `i` (zero elsewhere).
+pub type VelocityMap<const N: usize, const M: usize> = [[f64; N]; M];
+
+/// The split of the coordinates, as the model declares it.
+#[derive(Clone, Copy, Debug)]
+pub struct Split<'a> {
+    pub independent: &'a [usize],
+    pub dependent: &'a [usize],
+}
+
+/// `-K_dc^-1 K_ic` from the constraint rows (eq. 11). Fails when `K_dc` is singular: the
+/// chosen dependent coordinates cannot be solved for at this configuration.
+pub fn velocity_map<const N: usize, const M: usize>(
+    a: &[[f64; N]; M],
+    split: Split,
+) -> Result<VelocityMap<N, M>, Singular> {
+    let mut kdc = [[0.0; M]; M];
+    for k in 0..M {
+        for (l, &j) in split.dependent.iter().enumerate() {
+            kdc[k][l] = a[k][j];
+        }
+    }
+    let lu = Lu::new(&kdc)?;
+    let mut d = [[0.0; N]; M];
+    for &i in split.independent {
+        let mut col = [0.0; M];
+        for k in 0..M {
+            col[k] = -a[k][i];
+        }
+        lu.solve(&mut col);
+        for l in 0..M {
+            d[l][i] = col[l];
+        }
+    }
+    Ok(d)
+}
+
+/// Eq. (12) assembled and factorised at one state; the right-hand side can be re-solved for
+/// different forces (the friction loop changes only `Q`).
+#[derive(Clone, Copy, Debug)]
+pub struct Gpme<const N: usize, const M: usize> {
+    lu: Lu<N>,
+    d: VelocityMap<N, M>,
+}
+
+/// Why eq. (12) could not be solved.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum GpmeError {
+    /// `K_dc` is singular: the dependent coordinates are not determined by the constraints here.
+    SingularKdc,
+    /// The assembled system is singular (rank-deficient constraint rows, or a degenerate M).
+    SingularSystem,
+}
+
+impl<const N: usize, const M: usize> Gpme<N, M> {
+    pub fn assemble(terms: &Terms<N, M>, split: Split) -> Result<Gpme<N, M>, GpmeError> {
+        let d = velocity_map(&terms.a, split).map_err(|_| GpmeError::SingularKdc)?;
+        let mut s = [[0.0; N]; N];
+        for (r, &i) in split.independent.iter().enumerate() {
+            for c in 0..N {
+                let mut v = terms.mass[i][c];
+                for (l, &k) in split.dependent.iter().enumerate() {
+                    v += terms.mass[k][c] * d[l][i];
+                }
+                s[r][c] = v;
+            }
+        }
+        let n_ind = split.independent.len();
+        s[n_ind..n_ind + M].copy_from_slice(&terms.a);
+        let lu = Lu::new(&s).map_err(|_| GpmeError::SingularSystem)?;
+        Ok(Gpme { lu, d })
+    }
+
+    /// `D = dqd_dc/dqd_ic` at this state.
+    pub fn velocity_map(&self) -> &VelocityMap<N, M> {
+        &self.d
+    }
+
+    /// `qdd` for generalised forces `f = Q - h - g` and constraint bias `b`.
+    pub fn solve(&self, split: Split, f: &[f64; N], b: &[f64; M]) -> [f64; N] {
+        let mut rhs = [0.0; N];
+        for (r, &i) in split.independent.iter().enumerate() {
+            let mut v = f[i];
+            for (l, &k) in split.dependent.iter().enumerate() {
+                v += f[k] * self.d[l][i];
+            }
+            rhs[r] = v;
+        }
+        let n_ind = split.independent.len();
+        for k in 0..M {
+            rhs[n_ind + k] = -b[k];
+        }
+        self.lu.solve(&mut rhs);
+        rhs
+    }
+}
+
+/// The multiplier form `[M A'; A 0][qdd; -lambda] = [F; -b]`, solved through the Schur
+/// complement `A M^-1 A'`: returns `(qdd, lambda)`. `A' lambda` are the generalised constraint
+/// forces.
+pub fn multiplier_form<const N: usize, const M: usize>(
+    terms: &Terms<N, M>,
+    f: &[f64; N],
+    b: &[f64; M],
+) -> Result<([f64; N], [f64; M]), GpmeError> {
+    let lu = Lu::new(&terms.mass).map_err(|_| GpmeError::SingularSystem)?;
+    let mut y = *f;
+    lu.solve(&mut y);
+    // X = M^-1 A', column k in x[k].
+    let mut x = [[0.0; N]; M];
+    for k in 0..M {
+        x[k] = terms.a[k];
+        lu.solve(&mut x[k]);
+    }
+    let mut s = [[0.0; M]; M];
+    let mut rhs = [0.0; M];
+    for i in 0..M {
+        for j in 0..M {
+            s[i][j] = dot(&terms.a[i], &x[j]);
+        }
+        rhs[i] = -b[i] - dot(&terms.a[i], &y);
+    }
+    let slu = Lu::new(&s).map_err(|_| GpmeError::SingularSystem)?;
+    slu.solve(&mut rhs);
+    let mut qdd = y;
+    for k in 0..M {
+        for c in 0..N {
+            qdd[c] += x[k][c] * rhs[k];
+        }
+    }
+    Ok((qdd, rhs))
+}
+
+/// The multipliers that go with an acceleration: least squares of `A' lambda = M qdd - F`
+/// (exact when `qdd` satisfies the constrained equations).
+pub fn multipliers<const N: usize, const M: usize>(
+    terms: &Terms<N, M>,
+    f: &[f64; N],
+    qdd: &[f64; N],
+) -> Result<[f64; M], GpmeError> {
+    let mut r = [0.0; N];
+    for i in 0..N {
+        r[i] = dot(&terms.mass[i], qdd) - f[i];
+    }
+    let mut aat = [[0.0; M]; M];
+    let mut rhs = [0.0; M];
+    for i in 0..M {
+        for j in 0..M {
+            aat[i][j] = dot(&terms.a[i], &terms.a[j]);
+        }
+        rhs[i] = dot(&terms.a[i], &r);
+    }
+    let lu = Lu::new(&aat).map_err(|_| GpmeError::SingularSystem)?;
+    lu.solve(&mut rhs);
+    Ok(rhs)
+}
+
+pub(crate) fn dot<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
+    let mut s = 0.0;
+    for i in 0..N {
+        s += a[i] * b[i];
+    }
+    s
+}

@@ -1,0 +1,111 @@
+//! LU factorisation with partial pivoting on fixed-size arrays: the only dense solver the
+//! integrator needs. Stack storage, no allocation, no `std`.
+
+/// A square matrix whose LU factorisation broke down: the largest pivot left was at most
+/// `tolerance` times the largest entry of the matrix.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Singular {
+    /// Elimination step (column) where no usable pivot was left.
+    pub column: usize,
+}
+
+/// `P A = L U` of an `N`-by-`N` matrix, stored in place (unit lower triangle implied).
+#[derive(Clone, Copy, Debug)]
+pub struct Lu<const N: usize> {
+    lu: [[f64; N]; N],
+    perm: [usize; N],
+}
+
+/// Pivots below this fraction of the largest entry count as zero.
+pub const PIVOT_TOLERANCE: f64 = 1e-12;
+
+impl<const N: usize> Lu<N> {
+    /// Factorises the leading `n`-by-`n` block of `a` (`n <= N`).
+    pub fn new_partial(a: &[[f64; N]; N], n: usize) -> Result<Lu<N>, Singular> {
+        let mut lu = *a;
+        let mut perm = [0usize; N];
+        for (i, p) in perm.iter_mut().enumerate() {
+            *p = i;
+        }
+        if n == 0 {
+            return Ok(Lu { lu, perm });
+        }
+        let scale = (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).fold(0.0f64, |m, (i, j)| m.max(a[i][j].abs()));
+        // NaN entries make `scale` NaN, which fails this test too.
+        if scale.is_nan() || scale <= 0.0 || !scale.is_finite() {
+            return Err(Singular { column: 0 });
+        }
+        for k in 0..n {
+            let mut piv = k;
+            for i in k + 1..n {
+                if lu[i][k].abs() > lu[piv][k].abs() {
+                    piv = i;
+                }
+            }
+            if lu[piv][k].is_nan() || lu[piv][k].abs() <= PIVOT_TOLERANCE * scale {
+                return Err(Singular { column: k });
+            }
+            lu.swap(k, piv);
+            perm.swap(k, piv);
+            let inv = 1.0 / lu[k][k];
+            for i in k + 1..n {
+                let f = lu[i][k] * inv;
+                lu[i][k] = f;
+                for j in k + 1..n {
+                    lu[i][j] -= f * lu[k][j];
+                }
+            }
+        }
+        Ok(Lu { lu, perm })
+    }
+
+    pub fn new(a: &[[f64; N]; N]) -> Result<Lu<N>, Singular> {
+        Lu::new_partial(a, N)
+    }
+
+    /// Solves `A x = b` for the leading `n` entries, in place.
+    pub fn solve_partial(&self, b: &mut [f64; N], n: usize) {
+        let mut x = [0.0; N];
+        for i in 0..n {
+            let mut s = b[self.perm[i]];
+            for j in 0..i {
+                s -= self.lu[i][j] * x[j];
+            }
+            x[i] = s;
+        }
+        for i in (0..n).rev() {
+            let mut s = x[i];
+            for j in i + 1..n {
+                s -= self.lu[i][j] * x[j];
+            }
+            x[i] = s / self.lu[i][i];
+        }
+        b[..n].copy_from_slice(&x[..n]);
+    }
+
+    pub fn solve(&self, b: &mut [f64; N]) {
+        self.solve_partial(b, N)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solves_and_detects_singular() {
+        let a = [[0.0, 2.0, 1.0], [1.0, 1.0, 0.0], [3.0, 0.0, 1.0]];
+        let lu = Lu::new(&a).unwrap();
+        let mut b = [5.0, 3.0, 5.0];
+        lu.solve(&mut b);
+        for (i, row) in a.iter().enumerate() {
+            let r: f64 = row.iter().zip(&b).map(|(x, y)| x * y).sum();
+            assert!((r - [5.0, 3.0, 5.0][i]).abs() < 1e-14);
+        }
+        assert!(Lu::new(&[[1.0, 2.0], [2.0, 4.0]]).is_err());
+        let lu = Lu::new_partial(&[[2.0, 9.0], [9.0, 9.0]], 1).unwrap();
+        let mut b = [4.0, 7.0];
+        lu.solve_partial(&mut b, 1);
+        assert_eq!(b, [2.0, 7.0]);
+    }
+}

@@ -1,0 +1,178 @@
+//! What a run records: one [`Sample`] per step, handed to a [`Recorder`].
+
+use crate::gpme;
+use crate::simulate::{Evaluation, State};
+use crate::{Model, PointKinematics};
+
+/// Everything known at one step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample<const N: usize, const M: usize> {
+    pub t: f64,
+    pub q: [f64; N],
+    pub qd: [f64; N],
+    pub qdd: [f64; N],
+    /// LuGre bristle states and their rates.
+    pub z: [f64; N],
+    pub zdot: [f64; N],
+    /// Generalised friction forces (opposing the motion).
+    pub friction: [f64; N],
+    /// Normal force of every joint, `f_n` of eq. (8).
+    pub normal_force: [f64; N],
+    /// Drive and extra forces.
+    pub applied: [f64; N],
+    /// Lagrange multipliers: `A' lambda` are the generalised constraint forces.
+    pub lambda: [f64; M],
+    /// `A' lambda`: what actuators at the joints would supply to realise the constraints.
+    pub constraint_force: [f64; N],
+    /// The torque (force) each joint must receive to realise the motion: drives plus constraint
+    /// forces, i.e. `M qdd + h + g - friction`.
+    pub required: [f64; N],
+    /// `required * qd` per joint (W).
+    pub power: [f64; N],
+    pub total_power: f64,
+    /// Constraint residuals Phi and dPhi/dt = A qd + Phi_t.
+    pub phi: [f64; M],
+    pub phi_dot: [f64; M],
+    pub friction_iterations: usize,
+    pub kinetic_energy: f64,
+    pub potential_energy: f64,
+}
+
+impl<const N: usize, const M: usize> Sample<N, M> {
+    pub fn new<Mo: Model<N, M> + ?Sized>(model: &Mo, s: &State<N>, e: &Evaluation<N, M>) -> Sample<N, M> {
+        let mut f = [0.0; N];
+        for j in 0..N {
+            f[j] = e.applied[j] + e.friction[j] - e.terms.coriolis[j] - e.terms.gravity[j];
+        }
+        // A has full row rank whenever the step that produced `e` succeeded.
+        let lambda = gpme::multipliers(&e.terms, &f, &e.qdd).unwrap_or([f64::NAN; M]);
+        let mut constraint_force = [0.0; N];
+        for k in 0..M {
+            for j in 0..N {
+                constraint_force[j] += e.terms.a[k][j] * lambda[k];
+            }
+        }
+        let (mut required, mut power) = ([0.0; N], [0.0; N]);
+        for j in 0..N {
+            required[j] = e.applied[j] + constraint_force[j];
+            power[j] = required[j] * s.qd[j];
+        }
+        let (mut phi, mut a, mut phi_t) = ([0.0; M], [[0.0; N]; M], [0.0; M]);
+        model.constraints(&s.q, s.t, &mut phi);
+        model.constraint_jacobian(&s.q, s.t, &mut a, &mut phi_t);
+        let mut phi_dot = phi_t;
+        for k in 0..M {
+            phi_dot[k] += gpme::dot(&a[k], &s.qd);
+        }
+        Sample {
+            t: s.t,
+            q: s.q,
+            qd: s.qd,
+            qdd: e.qdd,
+            z: s.z,
+            zdot: e.zdot,
+            friction: e.friction,
+            normal_force: e.normal_force,
+            applied: e.applied,
+            lambda,
+            constraint_force,
+            required,
+            power,
+            total_power: power.iter().sum(),
+            phi,
+            phi_dot,
+            friction_iterations: e.friction_iterations,
+            kinetic_energy: model.kinetic_energy(&s.q, &s.qd),
+            potential_energy: model.potential_energy(&s.q),
+        }
+    }
+
+    /// Position, velocity `C qd` and acceleration `C qdd + d` of declared point `k`.
+    pub fn point<Mo: Model<N, M> + ?Sized>(&self, model: &Mo, k: usize) -> PointMotion {
+        let mut p = PointKinematics::<N>::default();
+        model.point(k, &self.q, &self.qd, &mut p);
+        let mut m = PointMotion { position: p.position, velocity: [0.0; 3], acceleration: p.drift };
+        for r in 0..3 {
+            m.velocity[r] = gpme::dot(&p.jacobian[r], &self.qd);
+            m.acceleration[r] += gpme::dot(&p.jacobian[r], &self.qdd);
+        }
+        m
+    }
+}
+
+/// Position, velocity and acceleration of a point, base coordinates.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PointMotion {
+    pub position: [f64; 3],
+    pub velocity: [f64; 3],
+    pub acceleration: [f64; 3],
+}
+
+/// Receives every sample of a run.
+pub trait Recorder<const N: usize, const M: usize> {
+    fn record(&mut self, model: &dyn Model<N, M>, sample: &Sample<N, M>);
+}
+
+/// Records nothing (the run's statistics are still in the `Simulation`).
+impl<const N: usize, const M: usize> Recorder<N, M> for () {
+    fn record(&mut self, _: &dyn Model<N, M>, _: &Sample<N, M>) {}
+}
+
+/// Keeps every sample and the motion of every declared point.
+#[cfg(feature = "std")]
+#[derive(Clone, Debug, Default)]
+pub struct VecRecorder<const N: usize, const M: usize> {
+    pub samples: Vec<Sample<N, M>>,
+    /// `points[i][k]`: point `k` at sample `i`.
+    pub points: Vec<Vec<PointMotion>>,
+}
+
+#[cfg(feature = "std")]
+impl<const N: usize, const M: usize> Recorder<N, M> for VecRecorder<N, M> {
+    fn record(&mut self, model: &dyn Model<N, M>, sample: &Sample<N, M>) {
+        let n_points = model.info().points.len();
+        self.points.push((0..n_points).map(|k| sample.point(model, k)).collect());
+        self.samples.push(*sample);
+    }
+}
+
+/// Figures of a whole run.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Summary {
+    pub samples: usize,
+    pub max_phi: f64,
+    pub max_phi_dot: f64,
+    pub max_friction_iterations: usize,
+    /// `E(t_end) - E(0)`, with `E = E_k + E_p`.
+    pub energy_change: f64,
+    /// Work of drives, friction and constraint forces (trapezoidal rule over the samples).
+    pub work: f64,
+    /// `energy_change - work`: zero up to the integration error.
+    pub energy_balance_error: f64,
+}
+
+#[cfg(feature = "std")]
+impl<const N: usize, const M: usize> VecRecorder<N, M> {
+    pub fn summary(&self) -> Summary {
+        let s = &self.samples;
+        let mut out = Summary { samples: s.len(), ..Summary::default() };
+        if s.is_empty() {
+            return out;
+        }
+        let power = |x: &Sample<N, M>| -> f64 {
+            (0..N).map(|j| (x.applied[j] + x.friction[j] + x.constraint_force[j]) * x.qd[j]).sum()
+        };
+        for (i, x) in s.iter().enumerate() {
+            out.max_phi = x.phi.iter().fold(out.max_phi, |m, v| m.max(v.abs()));
+            out.max_phi_dot = x.phi_dot.iter().fold(out.max_phi_dot, |m, v| m.max(v.abs()));
+            out.max_friction_iterations = out.max_friction_iterations.max(x.friction_iterations);
+            if i > 0 {
+                out.work += 0.5 * (power(&s[i - 1]) + power(x)) * (x.t - s[i - 1].t);
+            }
+        }
+        let e = |x: &Sample<N, M>| x.kinetic_energy + x.potential_energy;
+        out.energy_change = e(&s[s.len() - 1]) - e(&s[0]);
+        out.energy_balance_error = out.energy_change - out.work;
+        out
+    }
+}

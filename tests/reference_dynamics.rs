@@ -1,0 +1,250 @@
+//! The reference dynamics: eq. (12) with drives and LuGre friction, integrated by RK4.
+
+use gpme::runtime::simulate::{Evaluation, Settings};
+use gpme::runtime::{
+    consistent_initial_state, Drive, Form, Problem, Profile, SimError, Simulation, Stabilization, State, VecRecorder,
+};
+use gpme::Model;
+use gpme_models::paper_4link;
+use gpme_models::study::{paper_setup, run_case};
+use gpme_tests::{rel_diff, Rng};
+
+const Q0_GUESS: [f64; 4] = [0.0, 4.71238898038469, 0.0, 0.3];
+
+/// psi1 = 0.6, psi3 = 0.8, psi1_dot = 3, psi3_dot = -5, dependents solved.
+fn moving_start(model: &paper_4link::Model) -> State<4> {
+    let q = [0.6, Q0_GUESS[1], 0.8, Q0_GUESS[3]];
+    let qd = [3.0, 0.0, -5.0, 0.0];
+    consistent_initial_state(model, 0.0, q, qd).unwrap()
+}
+
+fn free(model: &paper_4link::Model) -> Problem<'_, paper_4link::Model, (), 4> {
+    Problem { model, drives: [Drive::None; 4], friction: None, extra: () }
+}
+
+#[test]
+fn paper_initial_configuration_is_consistent() {
+    let model = paper_4link::Model::default();
+    let setup = paper_setup().unwrap();
+    let mut phi = [0.0; 2];
+    model.constraints(&setup.initial.q, 0.0, &mut phi);
+    assert!(phi.iter().all(|p| p.abs() < 1e-15), "Phi(q0) = {phi:?}");
+    let s = consistent_initial_state(&model, 0.0, setup.initial.q, setup.initial.qd).unwrap();
+    assert!(rel_diff(&s.q, &setup.initial.q) < 1e-15);
+}
+
+#[test]
+fn energy_is_conserved_without_drives_and_friction() {
+    let model = paper_4link::Model::default();
+    let start = moving_start(&model);
+    let mut phi = [0.0; 2];
+    model.constraints(&start.q, 0.0, &mut phi);
+    assert!(phi.iter().all(|p| p.abs() < 1e-12));
+    let settings = Settings { h: 1e-4, t_end: 1.0, ..Settings::default() };
+    let mut rec = VecRecorder::default();
+    Simulation::new(settings).run(&free(&model), start, &mut rec).unwrap();
+    let e: Vec<f64> = rec.samples.iter().map(|s| s.kinetic_energy + s.potential_energy).collect();
+    let scale = rec.samples[0].kinetic_energy;
+    let drift = e.iter().map(|x| (x - e[0]).abs()).fold(0.0, f64::max) / scale;
+    eprintln!("energy: E0 = {:.6} J, kinetic {scale:.6} J, max relative drift {drift:.2e}", e[0]);
+    assert!(drift <= 1e-10, "relative energy drift {drift:e}");
+}
+
+#[test]
+fn rk4_converges_with_order_four() {
+    let model = paper_4link::Model::default();
+    let start = moving_start(&model);
+    let end = |h: f64| {
+        let settings = Settings { h, t_end: 0.4, ..Settings::default() };
+        Simulation::new(settings).run(&free(&model), start, &mut ()).unwrap().q
+    };
+    let reference = end(1.25e-4);
+    let (e1, e2) = (end(4e-3), end(2e-3));
+    let err = |q: [f64; 4]| q.iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    let ratio = err(e1) / err(e2);
+    eprintln!("RK4 error h = 4e-3: {:.3e}, h = 2e-3: {:.3e}, ratio {ratio:.2}", err(e1), err(e2));
+    assert!((ratio - 16.0).abs() <= 3.0, "error ratio {ratio}");
+}
+
+#[test]
+fn lugre_with_zero_sigmas_gives_the_frictionless_trajectory_exactly() {
+    let model = paper_4link::Model::default();
+    let setup = paper_setup().unwrap();
+    let mut zero = setup;
+    for l in &mut zero.lugre {
+        (l.sigma0, l.sigma1, l.sigma2) = (0.0, 0.0, 0.0);
+    }
+    let settings = Settings { t_end: 0.2, ..setup.settings };
+    let a = run_case(&model, &zero, settings, true);
+    let b = run_case(&model, &setup, settings, false);
+    assert!(a.outcome.is_ok() && b.outcome.is_ok());
+    assert_eq!(a.recorder.samples.len(), b.recorder.samples.len());
+    for (x, y) in a.recorder.samples.iter().zip(&b.recorder.samples) {
+        assert_eq!((x.q, x.qd, x.qdd), (y.q, y.qd, y.qdd), "t = {}", x.t);
+        assert!(x.friction.iter().all(|f| *f == 0.0));
+    }
+}
+
+#[test]
+fn paper_study_runs_both_cases_with_small_residuals_and_converges_in_h() {
+    let model = paper_4link::Model::default();
+    let setup = paper_setup().unwrap();
+    for friction in [false, true] {
+        let case = run_case(&model, &setup, setup.settings, friction);
+        let end = case.outcome.unwrap_or_else(|e| panic!("friction {friction}: {e}"));
+        assert!((end.t - 1.0).abs() < 1e-12);
+        let s = case.recorder.summary();
+        eprintln!(
+            "friction {friction}: max |Phi| {:.2e}, max |dPhi/dt| {:.2e}, friction iterations <= {}, energy balance error {:.2e} J of work {:.2} J",
+            s.max_phi, s.max_phi_dot, case.max_friction_iterations, s.energy_balance_error, s.work
+        );
+        assert!(s.max_phi < 1e-9 && s.max_phi_dot < 1e-8, "unstabilised residuals {} {}", s.max_phi, s.max_phi_dot);
+        let half = run_case(
+            &model,
+            &setup,
+            gpme::runtime::simulate::Settings { h: setup.settings.h / 2.0, ..setup.settings },
+            friction,
+        );
+        let end_half = half.outcome.unwrap();
+        let change = end.q.iter().zip(&end_half.q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        eprintln!("friction {friction}: halving h changes q(1 s) by {change:.2e}");
+        assert!(change < 1e-7, "halving h changed q(1 s) by {change:e}");
+    }
+}
+
+#[test]
+fn projection_keeps_residuals_below_1e_10() {
+    let model = paper_4link::Model::default();
+    let setup = paper_setup().unwrap();
+    for (name, stab) in
+        [("projection", Stabilization::Projection), ("baumgarte", Stabilization::Baumgarte { alpha: 20.0, beta: 20.0 })]
+    {
+        let settings = Settings { stabilization: stab, ..setup.settings };
+        let case = run_case(&model, &setup, settings, true);
+        case.outcome.unwrap();
+        let s = case.recorder.summary();
+        eprintln!("{name}: max |Phi| {:.2e}, max |dPhi/dt| {:.2e}", s.max_phi, s.max_phi_dot);
+        if stab == Stabilization::Projection {
+            assert!(s.max_phi < 1e-10 && s.max_phi_dot < 1e-10, "{name}: {} {}", s.max_phi, s.max_phi_dot);
+        } else {
+            assert!(s.max_phi < 1e-9, "{name}: {}", s.max_phi);
+        }
+    }
+}
+
+/// Both forms from one state, with the given problem.
+fn both_forms<E: gpme::runtime::Forces<4>>(
+    p: &Problem<'_, paper_4link::Model, E, 4>,
+    s: &State<4>,
+) -> (Evaluation<4, 2>, Evaluation<4, 2>) {
+    let eval = |form: Form| -> Evaluation<4, 2> {
+        let mut sim = Simulation::<4, 2>::new(Settings { form, ..Settings::default() });
+        sim.evaluate(p, s).unwrap_or_else(|e| panic!("{e} at {s:?}"))
+    };
+    (eval(Form::Projected), eval(Form::Multipliers))
+}
+
+#[test]
+fn projected_and_multiplier_forms_agree() {
+    let model = paper_4link::Model::default();
+    let setup = paper_setup().unwrap();
+    // Random states (not on the constraint manifold; both forms solve the same linear system).
+    let free = Problem { model: &model, drives: setup.drives, friction: None, extra: () };
+    let mut rng = Rng::new(81);
+    for _ in 0..200 {
+        let s = State {
+            t: rng.uniform(0.0, 1.0),
+            q: [rng.uniform(-3.0, 3.0), rng.uniform(3.5, 5.5), rng.uniform(-3.0, 3.0), rng.uniform(0.05, 0.4)],
+            qd: std::array::from_fn(|_| rng.uniform(-2.0, 2.0)),
+            z: [0.0; 4],
+        };
+        let (a, b) = both_forms(&free, &s);
+        assert!(rel_diff(&a.qdd, &b.qdd) < 1e-10, "{:?} vs {:?}", a.qdd, b.qdd);
+    }
+    // With friction, on states of the paper's run.
+    let case = run_case(&model, &setup, setup.settings, true);
+    let with = Problem { model: &model, drives: setup.drives, friction: Some(setup.lugre), extra: () };
+    for x in case.recorder.samples.iter().step_by(250) {
+        let s = State { t: x.t, q: x.q, qd: x.qd, z: x.z };
+        let (a, b) = both_forms(&with, &s);
+        assert!(rel_diff(&a.qdd, &b.qdd) < 1e-10, "t = {}: {:?} vs {:?}", x.t, a.qdd, b.qdd);
+        assert!(rel_diff(&a.normal_force, &b.normal_force) < 1e-10);
+    }
+}
+
+#[test]
+fn step_target_with_friction_ends_in_a_friction_error_not_nan() {
+    let model = paper_4link::Model::default();
+    let mut setup = paper_setup().unwrap();
+    if let Drive::Spring { target, .. } = &mut setup.drives[2] {
+        *target = Profile::Step { from: 0.0, to: std::f64::consts::FRAC_PI_2, at: 0.0 };
+    }
+    let case = run_case(&model, &setup, setup.settings, true);
+    let err = case.outcome.unwrap_err();
+    eprintln!("step target: {err}");
+    match err {
+        SimError::FrictionNotConverged { t, last, .. } | SimError::NonFinite { t, last } => {
+            assert!(t > 0.0 && t < 0.1, "stopped at {t}");
+            assert!(last.q.iter().chain(&last.qd).all(|x| x.is_finite()));
+            assert!(matches!(err, SimError::FrictionNotConverged { .. }), "{err}");
+        }
+        other => panic!("unexpected error {other}"),
+    }
+    assert!(!case.recorder.samples.is_empty());
+    assert!(case.recorder.samples.iter().all(|s| s.q.iter().chain(&s.qd).chain(&s.qdd).all(|x| x.is_finite())));
+    // 15.7 kNm at t = 0: the spring's torque on psi3 when the target jumps to 90 deg.
+    let t0 = case.recorder.samples[0].applied[2];
+    assert!((t0 - 1e4 * std::f64::consts::FRAC_PI_2).abs() < 1e-9, "{t0}");
+}
+
+gpme::gpme_model! {
+    /// One slider with no gravity, for the damper regression.
+    pub mod slider {
+        gravity: [0, 0, 0];
+        coordinates { x }
+        link prismatic { theta: 0 deg, d: x, a: 0, alpha: 0 deg, mass: 2.0 }
+    }
+}
+
+/// Eq. (12) uses Q only: a viscous damper decays at c/m, not 2c/m (the printed extra term
+/// `qd dQ/dqd` would double it).
+#[test]
+fn one_joint_viscous_damper_decays_at_c_over_m() {
+    let model = slider::Model::default();
+    let c = 3.0;
+    let problem = Problem {
+        model: &model,
+        drives: [Drive::Spring { stiffness: 0.0, damping: c, target: Profile::Constant(0.0) }],
+        friction: None,
+        extra: (),
+    };
+    let start = State { t: 0.0, q: [0.0], qd: [1.0], z: [0.0] };
+    let end = Simulation::<1, 0>::new(Settings { h: 1e-3, t_end: 1.0, ..Settings::default() })
+        .run(&problem, start, &mut ())
+        .unwrap();
+    let rate = -end.qd[0].ln();
+    assert!((rate - c / 2.0).abs() < 1e-9, "decay rate {rate}, c/m = {}", c / 2.0);
+}
+
+#[test]
+fn user_forces_enter_as_q() {
+    let model = slider::Model::default();
+    let push = |_t: f64, _q: &[f64; 1], _qd: &[f64; 1], out: &mut [f64; 1]| out[0] += 4.0;
+    let problem = Problem { model: &model, drives: [Drive::Constant(2.0)], friction: None, extra: push };
+    let end = Simulation::<1, 0>::new(Settings { h: 1e-2, t_end: 1.0, ..Settings::default() })
+        .run(&problem, State { t: 0.0, q: [0.0], qd: [0.0], z: [0.0] }, &mut ())
+        .unwrap();
+    // (2 + 4) N on 2 kg for 1 s: x = 1.5 m, v = 3 m/s.
+    assert!((end.q[0] - 1.5).abs() < 1e-12 && (end.qd[0] - 3.0).abs() < 1e-12, "{end:?}");
+}
+
+#[test]
+fn bad_settings_are_an_error() {
+    let model = slider::Model::default();
+    let problem = Problem { model: &model, drives: [Drive::None], friction: None, extra: () };
+    let s = State { t: 0.0, q: [0.0], qd: [0.0], z: [0.0] };
+    for h in [0.0, -1.0, f64::NAN] {
+        let r = Simulation::<1, 0>::new(Settings { h, ..Settings::default() }).run(&problem, s, &mut ());
+        assert_eq!(r, Err(SimError::BadSettings));
+    }
+}
