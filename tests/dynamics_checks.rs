@@ -227,3 +227,30 @@ fn time_dependent_constraint_terms_match_finite_differences() {
         assert!((phi_t[0] + 0.6 * (3.0 * t).cos()).abs() < 1e-14, "Phi_t {}", phi_t[0]);
     }
 }
+
+/// `f0 + f1 qdd` reproduces the Newton-Euler joint forces.
+fn check_force_map<const N: usize, const M: usize>(model: &impl Model<N, M>, seed: u64) {
+    let mut rng = Rng::new(seed);
+    for _ in 0..50 {
+        let q: [f64; N] = arr(&rng.vec(N, -3.0, 3.0));
+        let qd: [f64; N] = arr(&rng.vec(N, -2.0, 2.0));
+        let qdd: [f64; N] = arr(&rng.vec(N, -5.0, 5.0));
+        let (mut f0, mut f1) = ([[0.0; 3]; N], [[[0.0; N]; 3]; N]);
+        model.joint_force_map(&q, &qd, &mut f0, &mut f1);
+        let mut w = [gpme::Wrench::default(); N];
+        model.joint_wrenches(&q, &qd, &qdd, &mut w);
+        for i in 0..N {
+            let f: Vec<f64> = (0..3).map(|r| f0[i][r] + (0..N).map(|c| f1[i][r][c] * qdd[c]).sum::<f64>()).collect();
+            assert!(rel_diff(&f, &w[i].force) < 1e-12, "joint {i}: {f:?} vs {:?}", w[i].force);
+        }
+    }
+}
+
+#[test]
+fn joint_force_maps_reproduce_newton_euler() {
+    check_force_map(&paper_4link::Model::default(), 91);
+    check_force_map(&puma560::Model::default(), 92);
+    check_force_map(&planar_2r::Model::default(), 93);
+    check_force_map(&panda::Model::default(), 94);
+    check_force_map(&gpme_models::study::numeric_paper_model(), 95);
+}

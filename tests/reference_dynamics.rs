@@ -248,3 +248,16 @@ fn bad_settings_are_an_error() {
         assert_eq!(r, Err(SimError::BadSettings));
     }
 }
+
+/// The same study on the numeric path gives the same motion.
+#[test]
+fn numeric_path_run_matches_generated_run() {
+    let setup = paper_setup().unwrap();
+    let settings = Settings { t_end: 0.1, ..setup.settings };
+    let g = run_case(&paper_4link::Model::default(), &setup, settings, true);
+    let n = run_case(&gpme_models::study::numeric_paper_model(), &setup, settings, true);
+    let (a, b) = (g.outcome.unwrap(), n.outcome.unwrap());
+    let d = rel_diff(&a.q, &b.q).max(rel_diff(&a.qd, &b.qd));
+    eprintln!("generated vs numeric run, q and qd at 0.1 s: {d:.2e}");
+    assert!(d < 1e-9, "{a:?} vs {b:?}");
+}

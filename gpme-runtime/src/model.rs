@@ -157,6 +157,10 @@ pub trait Model<const N: usize, const M: usize> {
     fn potential_energy(&self, q: &[f64; N]) -> f64;
     /// `M qdd + h + g` by Newton-Euler.
     fn inverse_dynamics(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], tau: &mut [f64; N]);
+    /// The joint forces of [`Model::joint_wrenches`] as an affine map of `qdd`:
+    /// `force_i = f0[i] + f1[i] qdd`. Newton-Euler is linear in `qdd`, so a loop that varies
+    /// only `qdd` (the friction loop) evaluates this once per state.
+    fn joint_force_map(&self, q: &[f64; N], qd: &[f64; N], f0: &mut [[f64; 3]; N], f1: &mut [[[f64; N]; 3]; N]);
     /// Joint wrenches by Newton-Euler at `(q, qd, qdd)` with gravity.
     fn joint_wrenches(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], out: &mut [Wrench; N]);
 }

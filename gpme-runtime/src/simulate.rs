@@ -9,7 +9,7 @@ use crate::gpme::{self, Gpme, GpmeError, Split};
 use crate::linalg::Lu;
 use crate::lugre::LuGre;
 use crate::record::{Recorder, Sample};
-use crate::{Model, Terms, Wrench};
+use crate::{Model, Terms};
 
 /// How constraint drift is handled. The paper integrates without stabilisation.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -218,22 +218,26 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         let mut friction = [0.0; N];
         let mut normal = self.warm_normal_force;
         let mut iterations = 0;
+        let (mut force0, mut force1) = ([[0.0; 3]; N], [[[0.0; N]; 3]; N]);
         let (mut relaxation, mut previous_residual) = (1.0f64, [0.0; N]);
         let mut qdd;
         match &p.friction {
             None => qdd = solve(&friction)?,
             Some(fr) => loop {
+                if iterations == 0 {
+                    model.joint_force_map(&s.q, &s.qd, &mut force0, &mut force1);
+                }
                 for j in 0..N {
                     friction[j] = fr[j].force(mu[j], normal[j]);
                 }
                 qdd = solve(&friction)?;
                 iterations += 1;
-                let mut w = [Wrench::default(); N];
-                model.joint_wrenches(&s.q, &s.qd, &qdd, &mut w);
                 let mut f_new = [0.0; N];
                 let mut change = 0.0f64;
                 for j in 0..N {
-                    f_new[j] = w[j].normal_force();
+                    let fx = force0[j][0] + gpme::dot(&force1[j][0], &qdd);
+                    let fy = force0[j][1] + gpme::dot(&force1[j][1], &qdd);
+                    f_new[j] = crate::math::sqrt(fx * fx + fy * fy);
                     change = change.max((f_new[j] - normal[j]).abs() / (1.0 + f_new[j].abs()));
                 }
                 if !change.is_finite() || !finite(&qdd) {

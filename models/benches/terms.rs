@@ -1,5 +1,5 @@
-//! One evaluation of M, h, g, A and b: generated code against the numeric path, in one run; and
-//! the macro's expansion time for every model.
+//! One evaluation of M, h, g, A and b, and the paper's whole run: generated code against the
+//! numeric path, in one run; and the macro's expansion time for every model.
 //!
 //! `cargo bench -p gpme-models --bench terms`
 
@@ -76,10 +76,45 @@ fn expansion(c: &mut Criterion) {
     g.finish();
 }
 
+/// The paper's run (1 s, h = 1e-4, friction on), generated and numeric, side by side; and the
+/// generated run recording every sample.
+fn paper_run(c: &mut Criterion) {
+    use gpme_models::study::{numeric_paper_model, paper_setup, run_case};
+    let setup = paper_setup().unwrap();
+    let generated = gpme_models::paper_4link::Model::default();
+    let numeric = numeric_paper_model();
+    let problem = |friction| gpme::runtime::Problem { model: &generated, drives: setup.drives, friction, extra: () };
+    let mut g = c.benchmark_group("paper_run");
+    g.sample_size(10);
+    g.bench_function("generated", |b| {
+        b.iter(|| {
+            let mut sim = gpme::runtime::Simulation::<4, 2>::new(setup.settings);
+            black_box(sim.run(&problem(Some(setup.lugre)), setup.initial, &mut ()).unwrap())
+        })
+    });
+    g.bench_function("generated_recorded", |b| {
+        b.iter(|| black_box(run_case(&generated, &setup, setup.settings, true)))
+    });
+    g.bench_function("numeric", |b| {
+        b.iter(|| {
+            let p = gpme::runtime::Problem {
+                model: &numeric,
+                drives: setup.drives,
+                friction: Some(setup.lugre),
+                extra: (),
+            };
+            let mut sim = gpme::runtime::Simulation::<4, 2>::new(setup.settings);
+            black_box(sim.run(&p, setup.initial, &mut ()).unwrap())
+        })
+    });
+    g.finish();
+}
+
 fn all(c: &mut Criterion) {
     terms(c, "paper_4link", &gpme_models::paper_4link::Model::default());
     terms(c, "puma560", &gpme_models::puma560::Model::default());
     expansion(c);
+    paper_run(c);
 }
 
 criterion_group! {

@@ -3,8 +3,9 @@
 //! `s = 1e4 Nm/rad` and a cosine ramp of psi3a from 0 to 90 deg over 0.5 s, LuGre friction of
 //! Table 1 with the assumed joint diameters, RK4 with `h = 1e-4 s` for 1 s, no stabilisation.
 
+use gpme::runtime::numeric::{Fixed, NumericModel};
 use gpme::runtime::simulate::Settings;
-use gpme::runtime::{Drive, LuGre, Problem, Profile, SimError, Simulation, State, VecRecorder};
+use gpme::runtime::{Drive, LuGre, Model, Problem, Profile, SimError, Simulation, State, VecRecorder};
 use serde_json::Value;
 
 use crate::paper_4link;
@@ -112,8 +113,10 @@ pub struct Case {
     pub max_friction_iterations: usize,
 }
 
-/// Runs one case of the paper's study with `settings` (start from [`paper_setup`]'s).
-pub fn run_case(model: &paper_4link::Model, setup: &PaperSetup, settings: Settings, friction: bool) -> Case {
+/// Runs one case of the paper's study with `settings` (start from [`paper_setup`]'s) on any
+/// implementation of the model: the generated one, or the numeric path
+/// ([`numeric_paper_model`]).
+pub fn run_case<Mo: Model<4, 2>>(model: &Mo, setup: &PaperSetup, settings: Settings, friction: bool) -> Case {
     let problem = Problem { model, drives: setup.drives, friction: friction.then_some(setup.lugre), extra: () };
     let mut sim = Simulation::<4, 2>::new(settings);
     let mut recorder = VecRecorder::default();
@@ -126,4 +129,10 @@ pub fn paper_study() -> Result<[Case; 2], SetupError> {
     let setup = paper_setup()?;
     let model = paper_4link::Model::default();
     Ok([run_case(&model, &setup, setup.settings, false), run_case(&model, &setup, setup.settings, true)])
+}
+
+/// The paper's model on the numeric path, from the same data file.
+pub fn numeric_paper_model() -> Fixed<4, 2> {
+    let m = NumericModel::from_json_str(include_str!("../data/paper_4link.json")).expect("the shipped data file loads");
+    Fixed::new(m, &paper_4link::INFO).expect("4 coordinates, 2 constraints")
 }

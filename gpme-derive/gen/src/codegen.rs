@@ -128,6 +128,16 @@ fn functions(eq: &Equations, model: &Model) -> Vec<Function> {
         }
     }
     fs.push(Function { name: "joint_wrenches".into(), outputs: wr });
+    let mut fm = Vec::new();
+    for i in 0..n {
+        for r in 0..3 {
+            fm.push((quote! { f0[#i][#r] }, format!("f{}_0[{r}]", i + 1), eq.force0[i][r]));
+            for c in 0..n {
+                fm.push((quote! { f1[#i][#r][#c] }, format!("f{}_1[{r}][{c}]", i + 1), eq.force1[i][r][c]));
+            }
+        }
+    }
+    fs.push(Function { name: "joint_force_map".into(), outputs: fm });
     fs
 }
 
@@ -171,6 +181,9 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
             "potential_energy" => quote! { (p: &Params, q: &[f64; N]) -> f64 },
             "inverse_dynamics" => {
                 quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], out: &mut [f64; N]) }
+            }
+            "joint_force_map" => {
+                quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], f0: &mut [[f64; 3]; N], f1: &mut [[[f64; N]; 3]; N]) }
             }
             "joint_wrenches" => {
                 quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], out: &mut [::gpme::runtime::Wrench; N]) }
@@ -314,6 +327,7 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
                 #[inline] fn kinetic_energy(&self, q: &[f64; N], qd: &[f64; N]) -> f64 { kinetic_energy(&self.params, q, qd) }
                 #[inline] fn potential_energy(&self, q: &[f64; N]) -> f64 { potential_energy(&self.params, q) }
                 #[inline] fn inverse_dynamics(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], tau: &mut [f64; N]) { inverse_dynamics(&self.params, q, qd, qdd, tau) }
+                #[inline] fn joint_force_map(&self, q: &[f64; N], qd: &[f64; N], f0: &mut [[f64; 3]; N], f1: &mut [[[f64; N]; 3]; N]) { joint_force_map(&self.params, q, qd, f0, f1) }
                 #[inline] fn joint_wrenches(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], out: &mut [::gpme::runtime::Wrench; N]) { joint_wrenches(&self.params, q, qd, qdd, out) }
             }
         }

@@ -56,6 +56,11 @@ pub struct Equations {
     pub gravity: Vec<Id>,
     pub torques: Vec<Id>,
     pub wrenches: Vec<WrenchExpr>,
+    /// Joint forces as an affine map of qdd: `f_i = force0[i] + force1[i] qdd` (joint frames).
+    /// Newton-Euler is linear in qdd, so the friction loop can reuse one evaluation per state.
+    pub force0: Vec<V3>,
+    /// `force1[i][r][c] = d f_i[r] / d qdd_c`.
+    pub force1: Vec<[Vec<Id>; 3]>,
     pub kinetic: Id,
     pub potential: Id,
     pub points: Vec<PointExpr>,
@@ -359,9 +364,29 @@ pub fn derive(model: &Model) -> Equations {
     let kinetic = a.add(&ke_terms);
     let potential = a.add(&pe_terms);
 
+    let mut differ = Differ::new();
+    let mut to_zero = HashMap::new();
+    for &s in &syms.qdd {
+        to_zero.insert(s, a.zero());
+    }
+    let mut memo = HashMap::new();
+    let force0: Vec<V3> = wrenches
+        .iter()
+        .map(|w| {
+            [
+                a.substitute(w.force[0], &to_zero, &mut memo),
+                a.substitute(w.force[1], &to_zero, &mut memo),
+                a.substitute(w.force[2], &to_zero, &mut memo),
+            ]
+        })
+        .collect();
+    let force1: Vec<[Vec<Id>; 3]> = wrenches
+        .iter()
+        .map(|w| std::array::from_fn(|r| syms.qdd.iter().map(|&s| differ.diff(&mut a, w.force[r], s)).collect()))
+        .collect();
+
     let transforms: Vec<Frame> = world.iter().zip(&chain.links).map(|(w, l)| w.then(&mut a, &l.post)).collect();
 
-    let mut differ = Differ::new();
     let mut points = Vec::new();
     for p in &model.points {
         let coords: Vec<String> = model.coords.iter().map(|c| c.to_string()).collect();
@@ -392,6 +417,8 @@ pub fn derive(model: &Model) -> Equations {
         gravity,
         torques,
         wrenches,
+        force0,
+        force1,
         kinetic,
         potential,
         points,

@@ -4,11 +4,13 @@
 
 mod chain;
 mod expr;
+mod fixed;
 mod json;
 mod rnea;
 
 pub use chain::{Chain, Convention, Joint, LinkPose};
 pub use expr::{Expr, Jet, ParseError};
+pub use fixed::{Fixed, SizeMismatch};
 pub use json::LoadError;
 
 use nalgebra::{DMatrix, Vector3};
