@@ -13,5 +13,11 @@ pub use robots::paper_4link::paper_4link;
 pub use robots::planar_2r::planar_2r;
 pub use robots::puma560::puma560;
 
+pub mod analysis;
+pub mod bench;
+pub mod limits;
+pub mod plots;
 pub mod registry;
 pub mod study;
+pub mod tool;
+pub mod trajectory;

@@ -2,10 +2,13 @@
 
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use gpme::runtime::eval::DynModel;
 use gpme::runtime::numeric::NumericModel;
+use gpme::runtime::Stabilization;
+use gpme_models::limits::Limits;
 use gpme_models::registry;
+use gpme_models::tool::{self, FrictionChoice, Options};
 
 #[derive(Parser, Debug)]
 #[command(name = "gpme", version, about = "Reference dynamics of serial manipulators (GPME)")]
@@ -14,8 +17,77 @@ struct Cli {
     command: Command,
 }
 
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum Friction {
+    On,
+    Off,
+    Both,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum Stabilize {
+    None,
+    Baumgarte,
+    Projection,
+}
+
+/// What a study runs: shared by `simulate` and `check`.
+#[derive(Args, Debug)]
+struct StudyArgs {
+    /// A compiled model's name, or a model file in the schema of models/data/*.json.
+    model: String,
+    /// Which cases to run (default: both when the model has friction data).
+    #[arg(long, value_enum)]
+    friction: Option<Friction>,
+    /// End time in s (default: the data file's, 1 s for the paper).
+    #[arg(long)]
+    t_end: Option<f64>,
+    /// Step in s (default: the data file's, 1e-4 s for the paper).
+    #[arg(long)]
+    h: Option<f64>,
+    /// Set a model parameter, NAME=VALUE (repeatable).
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    params: Vec<String>,
+    #[arg(long, value_enum, default_value = "none")]
+    stabilize: Stabilize,
+    /// Coordinates whose vibration to analyse (repeatable; default psi3, else the last one).
+    #[arg(long = "vibration", value_name = "COORDINATE")]
+    vibration: Vec<String>,
+    /// Start of the vibration window in s (default: end of the drive ramps, else half the run).
+    #[arg(long)]
+    vibration_from: Option<f64>,
+    /// Slower oscillations are the task's motion, not vibration (Hz).
+    #[arg(long = "vibration-min-freq", default_value_t = 10.0)]
+    vibration_min_frequency: f64,
+}
+
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// Run a task-trajectory study: CSV per case, SVG figures, report.json and a summary table.
+    Simulate {
+        #[command(flatten)]
+        study: StudyArgs,
+        /// Per-joint and per-point limits to report against (TOML).
+        #[arg(long)]
+        limits: Option<String>,
+        /// Output folder.
+        #[arg(long, default_value = "out")]
+        out: String,
+    },
+    /// Run a study and exit 1 when a limit is exceeded (which, by how much, first when).
+    Check {
+        #[command(flatten)]
+        study: StudyArgs,
+        #[arg(long)]
+        limits: String,
+    },
+    /// Median ns per evaluation of the generated and numeric terms, and the time of a full run.
+    Bench {
+        model: String,
+        /// Print {"generated_terms_ns", "numeric_terms_ns", "ratio", "full_run_ms"}.
+        #[arg(long)]
+        json: bool,
+    },
     /// Name the compiled models.
     List,
     /// Evaluate every term at the states of a JSON file and print them as JSON.
@@ -137,8 +209,107 @@ fn emit(text: &str) -> Result<(), Fail> {
     }
 }
 
+fn options(a: StudyArgs, limits: Option<&str>) -> Result<Options, Fail> {
+    let mut o = Options::new(&a.model);
+    o.friction = a.friction.map(|f| match f {
+        Friction::On => FrictionChoice::On,
+        Friction::Off => FrictionChoice::Off,
+        Friction::Both => FrictionChoice::Both,
+    });
+    (o.t_end, o.h, o.vibration, o.vibration_from) = (a.t_end, a.h, a.vibration, a.vibration_from);
+    o.vibration_min_frequency = a.vibration_min_frequency;
+    o.stabilization = match a.stabilize {
+        Stabilize::None => Stabilization::None,
+        Stabilize::Baumgarte => Stabilization::Baumgarte { alpha: 20.0, beta: 20.0 },
+        Stabilize::Projection => Stabilization::Projection,
+    };
+    for p in &a.params {
+        let Some((name, value)) = p.split_once('=') else {
+            return Err(Fail(format!("--param `{p}`: write NAME=VALUE, e.g. --param b=0.25")));
+        };
+        let v: f64 = value.trim().parse().map_err(|_| Fail(format!("--param {name}: `{value}` is not a number")))?;
+        o.params.push((name.trim().to_string(), v));
+    }
+    if let Some(path) = limits {
+        let text = std::fs::read_to_string(path).map_err(|e| Fail(format!("cannot read limits file `{path}`: {e}")))?;
+        let (coords, points) = model_names(&a.model)?;
+        let l = Limits::parse(&text, &coords, &points)
+            .map_err(|e| Fail(format!("limits file `{path}`: {}", e.trim().replace('\n', " "))))?;
+        o.limits = Some(l);
+    }
+    o.progress = tool::stderr_is_terminal();
+    Ok(o)
+}
+
+/// Coordinate and point names of a model, for checking a limits file before the run.
+fn model_names(model: &str) -> Result<(Vec<String>, Vec<String>), Fail> {
+    if model.ends_with(".json") {
+        let text =
+            std::fs::read_to_string(model).map_err(|e| Fail(format!("cannot read model file `{model}`: {e}")))?;
+        let m = NumericModel::from_json_str(&text).map_err(|e| Fail(format!("model file `{model}`: {e}")))?;
+        return Ok((m.coordinates.clone(), m.points.iter().map(|p| p.name.clone()).collect()));
+    }
+    let (_, info) = registry::by_name(model).ok_or_else(|| Fail(tool::unknown_model(model)))?;
+    Ok((
+        info.coordinates.iter().map(|c| c.to_string()).collect(),
+        info.points.iter().map(|p| p.name.to_string()).collect(),
+    ))
+}
+
 fn run(cli: Cli) -> Result<(), Fail> {
     match cli.command {
+        Command::Simulate { study, limits, out } => {
+            let opts = options(study, limits.as_deref())?;
+            let start = std::time::Instant::now();
+            let s = tool::simulate(&opts).map_err(|e| Fail(e.0))?;
+            let files = s.write(std::path::Path::new(&out)).map_err(|e| Fail(e.0))?;
+            let mut text = s.summary_table();
+            text += &format!("\nwrote {} files to {} in {:.2} s\n", files.len(), out, start.elapsed().as_secs_f64());
+            emit(&text)?;
+        }
+        Command::Check { study, limits } => {
+            let opts = options(study, Some(&limits))?;
+            let s = tool::simulate(&opts).map_err(|e| Fail(e.0))?;
+            let mut text = String::new();
+            let mut exceeded = false;
+            for c in &s.cases {
+                for v in &c.violations {
+                    exceeded = true;
+                    text += &format!(
+                        "{}: {} exceeds {} by {:.6} (peak {:.6}), first at t = {:.4} s\n",
+                        c.label, v.what, v.limit, v.excess, v.peak, v.first_at
+                    );
+                }
+                if let Some(why) = &c.trajectory.stopped {
+                    exceeded = true;
+                    text += &format!("{}: the run stopped early: {why}\n", c.label);
+                }
+            }
+            if !exceeded {
+                text += &format!("{}: every limit holds ({} case(s))\n", s.model, s.cases.len());
+            }
+            emit(&text)?;
+            if exceeded {
+                return Err(Fail(String::new()));
+            }
+        }
+        Command::Bench { model, json } => {
+            let b = gpme_models::bench::run(&model).map_err(|e| Fail(e.0))?;
+            let text = if json {
+                serde_json::to_string(&serde_json::json!({
+                    "generated_terms_ns": b.generated_terms_ns,
+                    "numeric_terms_ns": b.numeric_terms_ns,
+                    "ratio": b.ratio,
+                    "full_run_ms": b.full_run_ms,
+                }))? + "\n"
+            } else {
+                format!(
+                    "{model}: M, h, g, A, b in {:.1} ns generated, {:.1} ns numeric ({:.1}x); full run {:.2} ms (medians)\n",
+                    b.generated_terms_ns, b.numeric_terms_ns, b.ratio, b.full_run_ms
+                )
+            };
+            emit(&text)?;
+        }
         Command::List => {
             let mut text = String::new();
             for name in registry::NAMES {
@@ -189,6 +360,8 @@ fn main() -> ExitCode {
     };
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
+        // `check` found an exceeded limit: already said on stdout.
+        Err(Fail(msg)) if msg.is_empty() => ExitCode::from(1),
         Err(Fail(msg)) => {
             eprintln!("gpme: {msg}");
             ExitCode::from(2)

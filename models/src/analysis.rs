@@ -1,0 +1,292 @@
+//! What a run demands (feasibility) and how it vibrates, from a [`Trajectory`].
+
+use serde::Serialize;
+
+use crate::trajectory::Trajectory;
+
+fn max_abs(x: &[f64]) -> f64 {
+    x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+}
+
+/// Central differences of `x` sampled at `t` (one-sided at the ends).
+pub fn derivative(t: &[f64], x: &[f64]) -> Vec<f64> {
+    let n = x.len();
+    if n < 2 {
+        return vec![0.0; n];
+    }
+    (0..n)
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+            (x[b] - x[a]) / (t[b] - t[a])
+        })
+        .collect()
+}
+
+/// Demands of one joint over a run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct JointDemand {
+    pub name: String,
+    pub max_velocity: f64,
+    pub max_acceleration: f64,
+    /// From differentiating qdd along the trajectory.
+    pub max_jerk: f64,
+    /// Peak |required torque (force)|: drive plus constraint force at the joint.
+    pub peak_torque: f64,
+    pub peak_power: f64,
+    /// Time average of the power (net work over the run's duration).
+    pub mean_power: f64,
+}
+
+/// Demands on one declared point.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PointDemand {
+    pub name: String,
+    pub max_speed: f64,
+    pub max_acceleration: f64,
+    pub max_jerk: f64,
+}
+
+/// Everything a feasibility check looks at.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Feasibility {
+    pub joints: Vec<JointDemand>,
+    pub points: Vec<PointDemand>,
+    pub max_constraint_residual: f64,
+    pub max_constraint_rate_residual: f64,
+}
+
+fn norm3(v: &[Vec<f64>; 3], i: usize) -> f64 {
+    (v[0][i] * v[0][i] + v[1][i] * v[1][i] + v[2][i] * v[2][i]).sqrt()
+}
+
+pub fn feasibility(tr: &Trajectory) -> Feasibility {
+    let duration = match (tr.t.first(), tr.t.last()) {
+        (Some(a), Some(b)) if b > a => b - a,
+        _ => 1.0,
+    };
+    let joints = tr
+        .coordinates
+        .iter()
+        .enumerate()
+        .map(|(j, name)| {
+            let jerk = derivative(&tr.t, &tr.qdd[j]);
+            let p = &tr.power[j];
+            let work: f64 = (1..p.len()).map(|i| 0.5 * (p[i] + p[i - 1]) * (tr.t[i] - tr.t[i - 1])).sum();
+            JointDemand {
+                name: name.clone(),
+                max_velocity: max_abs(&tr.qd[j]),
+                max_acceleration: max_abs(&tr.qdd[j]),
+                max_jerk: max_abs(&jerk),
+                peak_torque: max_abs(&tr.required[j]),
+                peak_power: max_abs(p),
+                mean_power: work / duration,
+            }
+        })
+        .collect();
+    let points = tr
+        .points
+        .iter()
+        .enumerate()
+        .map(|(k, name)| {
+            let jerk: [Vec<f64>; 3] = std::array::from_fn(|a| derivative(&tr.t, &tr.point_acceleration[k][a]));
+            let n = tr.len();
+            PointDemand {
+                name: name.clone(),
+                max_speed: (0..n).map(|i| norm3(&tr.point_velocity[k], i)).fold(0.0, f64::max),
+                max_acceleration: (0..n).map(|i| norm3(&tr.point_acceleration[k], i)).fold(0.0, f64::max),
+                max_jerk: (0..n).map(|i| norm3(&jerk, i)).fold(0.0, f64::max),
+            }
+        })
+        .collect();
+    Feasibility {
+        joints,
+        points,
+        max_constraint_residual: tr.phi.iter().map(|p| max_abs(p)).fold(0.0, f64::max),
+        max_constraint_rate_residual: tr.phi_dot.iter().map(|p| max_abs(p)).fold(0.0, f64::max),
+    }
+}
+
+/// In-place radix-2 FFT of `(re, im)`; the length must be a power of two.
+fn fft(re: &mut [f64], im: &mut [f64]) {
+    let n = re.len();
+    let mut j = 0;
+    for i in 1..n {
+        let mut bit = n >> 1;
+        while j & bit != 0 {
+            j ^= bit;
+            bit >>= 1;
+        }
+        j |= bit;
+        if i < j {
+            re.swap(i, j);
+            im.swap(i, j);
+        }
+    }
+    let mut len = 2;
+    while len <= n {
+        let ang = -2.0 * std::f64::consts::PI / len as f64;
+        for start in (0..n).step_by(len) {
+            for k in 0..len / 2 {
+                let (s, c) = (ang * k as f64).sin_cos();
+                let (a, b) = (start + k, start + k + len / 2);
+                let (xr, xi) = (re[b] * c - im[b] * s, re[b] * s + im[b] * c);
+                re[b] = re[a] - xr;
+                im[b] = im[a] - xi;
+                re[a] += xr;
+                im[a] += xi;
+            }
+        }
+        len <<= 1;
+    }
+}
+
+/// The single-sided amplitude spectrum of `x` sampled every `dt` (Hann window, zero-padded to a
+/// power of two): `(frequencies in Hz, amplitudes in the unit of x)`.
+pub fn spectrum(x: &[f64], dt: f64) -> (Vec<f64>, Vec<f64>) {
+    let n = x.len();
+    if n < 4 {
+        return (vec![], vec![]);
+    }
+    let size = n.next_power_of_two();
+    let mut re = vec![0.0; size];
+    let mut im = vec![0.0; size];
+    let mut wsum = 0.0;
+    for (i, v) in x.iter().enumerate() {
+        let w = 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / (n - 1) as f64).cos();
+        re[i] = v * w;
+        wsum += w;
+    }
+    fft(&mut re, &mut im);
+    let bins = size / 2;
+    let freq = (0..bins).map(|k| k as f64 / (size as f64 * dt)).collect();
+    let amp = (0..bins).map(|k| 2.0 * (re[k] * re[k] + im[k] * im[k]).sqrt() / wsum).collect();
+    (freq, amp)
+}
+
+/// The oscillation of one coordinate after the transient.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Vibration {
+    pub coordinate: String,
+    /// Start of the analysed window (s).
+    pub from: f64,
+    /// Oscillations slower than this (Hz) count as the task's motion, not as vibration.
+    pub min_frequency: f64,
+    /// Dominant frequency of the oscillation (Hz), from the spectrum's peak.
+    pub frequency: f64,
+    /// Half the peak-to-peak excursion of the oscillation.
+    pub amplitude: f64,
+    /// Logarithmic decrement between successive maxima; `None` with fewer than two maxima or
+    /// no decay to measure.
+    pub log_decrement: Option<f64>,
+    /// `delta / sqrt(4 pi^2 + delta^2)`.
+    pub damping_ratio: Option<f64>,
+}
+
+/// Subtracts the local quadratic trend (Savitzky-Golay smoothing of order 2 over `2 m + 1`
+/// samples): motion much slower than the window goes, oscillations of a few cycles per window
+/// stay. Near the ends the window is cut short and the result is not used.
+fn high_pass(x: &[f64], m: usize) -> Vec<f64> {
+    let n = x.len();
+    let mf = m as f64;
+    let norm = (2.0 * mf - 1.0) * (2.0 * mf + 1.0) * (2.0 * mf + 3.0);
+    let c: Vec<f64> =
+        (0..=m).map(|k| (3.0 * (3.0 * mf * mf + 3.0 * mf - 1.0) - 15.0 * (k * k) as f64) / norm).collect();
+    (0..n)
+        .map(|i| {
+            if i < m || i + m >= n {
+                return 0.0;
+            }
+            let mut smooth = c[0] * x[i];
+            for k in 1..=m {
+                smooth += c[k] * (x[i - k] + x[i + k]);
+            }
+            x[i] - smooth
+        })
+        .collect()
+}
+
+/// The oscillation of coordinate `j` for `t >= from` that [`vibration`] analyses: times and
+/// values with the local quadratic trend removed. `None` when the window is too short.
+pub fn oscillation(tr: &Trajectory, j: usize, from: f64, min_frequency: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+    let start = tr.t.iter().position(|&t| t >= from)?;
+    let (t, x) = (&tr.t[start..], &tr.q[j][start..]);
+    if x.len() < 16 {
+        return None;
+    }
+    let dt = (t[t.len() - 1] - t[0]) / (x.len() - 1) as f64;
+    let m = ((0.25 / (min_frequency * dt)).round() as usize).clamp(2, x.len() / 4);
+    let d = high_pass(x, m);
+    Some((t[m..t.len() - m].to_vec(), d[m..d.len() - m].to_vec()))
+}
+
+/// Vibration of coordinate `j` for `t >= from`: its oscillation above `min_frequency` (Hz),
+/// the slower motion of the task removed by a local quadratic trend half a period of
+/// `min_frequency` wide.
+pub fn vibration(tr: &Trajectory, j: usize, from: f64, min_frequency: f64) -> Option<Vibration> {
+    let (t, d) = oscillation(tr, j, from, min_frequency)?;
+    let d = &d[..];
+    let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
+    let (freq, amp) = spectrum(d, dt);
+    let k = (1..amp.len()).filter(|&k| freq[k] >= min_frequency).max_by(|&a, &b| amp[a].total_cmp(&amp[b]))?;
+    // Parabolic interpolation of the peak bin.
+    let frequency = if k + 1 < amp.len() {
+        let (a, b, c) = (amp[k - 1], amp[k], amp[k + 1]);
+        let den = a - 2.0 * b + c;
+        let shift = if den != 0.0 { 0.5 * (a - c) / den } else { 0.0 };
+        freq[k] + shift * (freq[1] - freq[0])
+    } else {
+        freq[k]
+    };
+    let (lo, hi) = d.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(*v), h.max(*v)));
+    let peaks: Vec<f64> =
+        (1..d.len() - 1).filter(|&i| d[i] > d[i - 1] && d[i] >= d[i + 1] && d[i] > 0.0).map(|i| d[i]).collect();
+    let log_decrement = match (peaks.first(), peaks.last()) {
+        (Some(&a), Some(&b)) if peaks.len() >= 2 && b > 0.0 => Some((a / b).ln() / (peaks.len() - 1) as f64),
+        _ => None,
+    };
+    let damping_ratio =
+        log_decrement.map(|dl| dl / (4.0 * std::f64::consts::PI * std::f64::consts::PI + dl * dl).sqrt());
+    Some(Vibration {
+        coordinate: tr.coordinates[j].clone(),
+        from,
+        min_frequency,
+        frequency,
+        amplitude: (hi - lo) / 2.0,
+        log_decrement,
+        damping_ratio,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn damped_sine_is_measured() {
+        let (f, zeta) = (40.0, 0.02);
+        let w = 2.0 * std::f64::consts::PI * f;
+        let t: Vec<f64> = (0..10000).map(|i| i as f64 * 1e-4).collect();
+        // A slow 2 Hz motion underneath, as the task's motion is under the vibration of link 3.
+        let x: Vec<f64> = t
+            .iter()
+            .map(|t| {
+                0.3 * (2.0 * std::f64::consts::PI * 2.0 * t).sin()
+                    + 0.01 * (-zeta * w * t).exp() * (w * (1.0 - zeta * zeta).sqrt() * t).cos()
+            })
+            .collect();
+        let tr = Trajectory { coordinates: vec!["x".into()], t, q: vec![x], ..Trajectory::default() };
+        let v = vibration(&tr, 0, 0.0, 10.0).unwrap();
+        assert!((v.frequency - f * (1.0 - zeta * zeta).sqrt()).abs() < 0.5, "{v:?}");
+        assert!((v.damping_ratio.unwrap() - zeta).abs() < 0.003, "{v:?}");
+        assert!((v.amplitude - 0.01).abs() < 0.002, "{v:?}");
+    }
+
+    #[test]
+    fn derivative_of_a_line() {
+        let t = [0.0, 0.1, 0.2, 0.3];
+        assert_eq!(
+            derivative(&t, &[1.0, 1.2, 1.4, 1.6]).iter().map(|v| (v * 1e6).round() / 1e6).collect::<Vec<_>>(),
+            vec![2.0; 4]
+        );
+    }
+}

@@ -1,0 +1,274 @@
+//! SVG figures of a study, in the manner of the paper's Figs. 3 and 4: axes with units, one
+//! colour per case, a legend in every panel.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::analysis::{oscillation, spectrum};
+use crate::trajectory::Trajectory;
+
+/// The cases of a study as `(label, trajectory)`; colours follow the order.
+pub type Cases<'a> = [(&'a str, &'a Trajectory)];
+
+const COLOURS: [RGBColor; 3] = [RGBColor(200, 30, 30), RGBColor(20, 90, 200), RGBColor(30, 150, 60)];
+/// Lines are drawn from at most this many points (evenly strided), enough for the figures and
+/// keeping each SVG small; the CSV files hold every step.
+const MAX_POINTS: usize = 2500;
+
+type Result<T> = std::result::Result<T, String>;
+
+fn err<E: std::fmt::Display>(e: E) -> String {
+    format!("drawing a figure failed: {e}")
+}
+
+fn range(series: &[&[f64]]) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for s in series {
+        for &v in s.iter().filter(|v| v.is_finite()) {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+    }
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let pad = if hi > lo { 0.05 * (hi - lo) } else { lo.abs().max(1.0) * 0.05 };
+    (lo - pad, hi + pad)
+}
+
+fn strided<'a>(x: &'a [f64], y: &'a [f64]) -> impl Iterator<Item = (f64, f64)> + 'a {
+    let step = (x.len() / MAX_POINTS).max(1);
+    x.iter().zip(y).step_by(step).map(|(a, b)| (*a, *b))
+}
+
+/// One panel: several `(label, x, y)` lines on shared axes.
+fn panel(
+    area: &DrawingArea<SVGBackend, Shift>,
+    title: &str,
+    x_desc: &str,
+    y_desc: &str,
+    lines: &[(String, &[f64], &[f64])],
+) -> Result<()> {
+    let (x0, x1) = range(&lines.iter().map(|l| l.1).collect::<Vec<_>>());
+    let (y0, y1) = range(&lines.iter().map(|l| l.2).collect::<Vec<_>>());
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 16))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    let span = (y1 - y0).abs();
+    let decimals = if span > 0.0 { (-(span.log10().floor()) + 1.0).clamp(0.0, 12.0) as usize } else { 3 };
+    let scientific = span < 1e-3 || y0.abs().max(y1.abs()) >= 1e5;
+    let fmt = move |v: &f64| if scientific { format!("{v:.2e}") } else { format!("{v:.decimals$}") };
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .y_label_formatter(&fmt)
+        .light_line_style(WHITE.mix(0.0))
+        .draw()
+        .map_err(err)?;
+    for (i, (label, x, y)) in lines.iter().enumerate() {
+        let c = COLOURS[i % COLOURS.len()];
+        chart
+            .draw_series(LineSeries::new(strided(x, y), c.stroke_width(1)))
+            .map_err(err)?
+            .label(label.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)?;
+    Ok(())
+}
+
+fn grid(n: usize) -> (usize, usize) {
+    let cols = if n <= 2 { n.max(1) } else { 2 };
+    (n.div_ceil(cols), cols)
+}
+
+fn unit(revolute: bool, rad: &'static str, m: &'static str) -> &'static str {
+    if revolute {
+        rad
+    } else {
+        m
+    }
+}
+
+/// The joint coordinates over time, every case on the same axes (the paper's Fig. 3).
+pub fn joint_coordinates(path: &Path, cases: &Cases, revolute: &[bool]) -> Result<()> {
+    let tr = cases[0].1;
+    let n = tr.coordinates.len();
+    let (rows, cols) = grid(n);
+    let root = SVGBackend::new(path, (560 * cols as u32, 330 * rows as u32)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    for (j, area) in root.split_evenly((rows, cols)).iter().enumerate().take(n) {
+        let name = &tr.coordinates[j];
+        let lines: Vec<_> = cases.iter().map(|(l, c)| (l.to_string(), c.t.as_slice(), c.q[j].as_slice())).collect();
+        panel(
+            area,
+            &format!("Joint coordinate {name}"),
+            "t (s)",
+            &format!("{name} ({})", unit(revolute[j], "rad", "m")),
+            &lines,
+        )?;
+    }
+    root.present().map_err(err)
+}
+
+/// The tip's path in the x-y plane with the programmed ellipse, and its z over time (Fig. 4).
+pub fn tip_path(
+    path: &Path,
+    cases: &Cases,
+    point: usize,
+    ellipse: Option<(f64, f64)>,
+    z_programmed: Option<f64>,
+) -> Result<()> {
+    let root = SVGBackend::new(path, (1120, 480)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let halves = root.split_evenly((1, 2));
+    let name = &cases[0].1.points[point];
+    let ell: Option<(Vec<f64>, Vec<f64>)> = ellipse.map(|(a, b)| {
+        let s: Vec<f64> = (0..=360).map(|i| (i as f64).to_radians()).collect();
+        (s.iter().map(|s| a * s.cos()).collect(), s.iter().map(|s| b * s.sin()).collect())
+    });
+    let mut lines: Vec<(String, &[f64], &[f64])> = cases
+        .iter()
+        .map(|(l, c)| (l.to_string(), c.point_position[point][0].as_slice(), c.point_position[point][1].as_slice()))
+        .collect();
+    if let Some((x, y)) = &ell {
+        lines.push(("programmed ellipse".into(), x.as_slice(), y.as_slice()));
+    }
+    panel(
+        &halves[0],
+        &format!("Path of {name} in the x-y plane"),
+        &format!("x_{name} (m)"),
+        &format!("y_{name} (m)"),
+        &lines,
+    )?;
+    match z_programmed {
+        Some(z) => {
+            let dev: Vec<Vec<f64>> =
+                cases.iter().map(|(_, c)| c.point_position[point][2].iter().map(|v| v - z).collect()).collect();
+            let lines: Vec<(String, &[f64], &[f64])> =
+                cases.iter().zip(&dev).map(|((l, c), d)| (l.to_string(), c.t.as_slice(), d.as_slice())).collect();
+            panel(
+                &halves[1],
+                &format!("Height of {name}: z_{name} - z_a (z_a = {z} m)"),
+                "t (s)",
+                &format!("z_{name} - z_a (m)"),
+                &lines,
+            )?;
+        }
+        None => {
+            let lines: Vec<(String, &[f64], &[f64])> = cases
+                .iter()
+                .map(|(l, c)| (l.to_string(), c.t.as_slice(), c.point_position[point][2].as_slice()))
+                .collect();
+            panel(&halves[1], &format!("Height z_{name}"), "t (s)", &format!("z_{name} (m)"), &lines)?;
+        }
+    }
+    root.present().map_err(err)
+}
+
+/// The oscillation of one coordinate after `from` (s), its trend removed as the analysis does,
+/// and its amplitude spectrum on a logarithmic axis.
+pub fn vibration(path: &Path, cases: &Cases, j: usize, from: f64, min_frequency: f64, revolute: bool) -> Result<()> {
+    let root = SVGBackend::new(path, (1120, 480)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let halves = root.split_evenly((1, 2));
+    let name = &cases[0].1.coordinates[j];
+    let u = unit(revolute, "rad", "m");
+    let osc: Vec<(String, Vec<f64>, Vec<f64>)> = cases
+        .iter()
+        .filter_map(|(l, c)| oscillation(c, j, from, min_frequency).map(|(t, d)| (l.to_string(), t, d)))
+        .collect();
+    let lines: Vec<_> = osc.iter().map(|(l, t, d)| (l.clone(), t.as_slice(), d.as_slice())).collect();
+    panel(
+        &halves[0],
+        &format!("Vibration of {name} (above {min_frequency} Hz)"),
+        "t (s)",
+        &format!("{name} - local trend ({u})"),
+        &lines,
+    )?;
+    let spectra: Vec<(String, Vec<f64>, Vec<f64>)> = osc
+        .iter()
+        .map(|(l, t, d)| {
+            let dt = if t.len() > 1 { t[1] - t[0] } else { 1.0 };
+            let (f, a) = spectrum(d, dt);
+            let keep = f.iter().take_while(|&&v| v <= 500.0).count();
+            (l.clone(), f[..keep].to_vec(), a[..keep].iter().map(|v| v.max(1e-12)).collect())
+        })
+        .collect();
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for (_, _, a) in &spectra {
+        for &v in a {
+            hi = hi.max(v);
+        }
+    }
+    lo = lo.min(hi * 1e-6).max(1e-12);
+    let mut chart = ChartBuilder::on(&halves[1])
+        .caption(format!("Spectrum of the vibration of {name}"), ("sans-serif", 16))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..500.0f64, (lo..hi.max(lo * 10.0) * 2.0).log_scale())
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("frequency (Hz)")
+        .y_desc(format!("amplitude ({u})"))
+        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .light_line_style(WHITE.mix(0.0))
+        .draw()
+        .map_err(err)?;
+    for (i, (label, f, a)) in spectra.iter().enumerate() {
+        let c = COLOURS[i % COLOURS.len()];
+        chart
+            .draw_series(LineSeries::new(f.iter().zip(a).map(|(x, y)| (*x, y.max(lo))), c.stroke_width(1)))
+            .map_err(err)?
+            .label(label.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)
+}
+
+/// The torque (force) each joint must receive and the power it takes, every case.
+pub fn torque_and_power(path: &Path, cases: &Cases, revolute: &[bool]) -> Result<()> {
+    let tr = cases[0].1;
+    let n = tr.coordinates.len();
+    let root = SVGBackend::new(path, (1120, 300 * n as u32)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let areas = root.split_evenly((n, 2));
+    for j in 0..n {
+        let name = &tr.coordinates[j];
+        let lines: Vec<_> =
+            cases.iter().map(|(l, c)| (l.to_string(), c.t.as_slice(), c.required[j].as_slice())).collect();
+        let what = unit(revolute[j], "torque", "force");
+        panel(
+            &areas[2 * j],
+            &format!("Required {what} at {name}"),
+            "t (s)",
+            &format!("{what} ({})", unit(revolute[j], "N m", "N")),
+            &lines,
+        )?;
+        let lines: Vec<_> = cases.iter().map(|(l, c)| (l.to_string(), c.t.as_slice(), c.power[j].as_slice())).collect();
+        panel(&areas[2 * j + 1], &format!("Power at {name}"), "t (s)", "power (W)", &lines)?;
+    }
+    root.present().map_err(err)
+}
