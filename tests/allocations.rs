@@ -3,18 +3,25 @@
 #![allow(unsafe_code)]
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use gpme::runtime::{Problem, Simulation};
 use gpme_models::{paper_4link, study::paper_setup};
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    // Per thread: the test harness runs tests (and itself) on other threads at the same time.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -31,10 +38,27 @@ fn no_allocation_inside_the_step_loop() {
     let setup = paper_setup().unwrap();
     let problem = Problem { model: &model, drives: setup.drives, friction: Some(setup.lugre), extra: () };
     let mut sim = Simulation::<4, 2>::new(gpme::runtime::simulate::Settings { t_end: 0.1, ..setup.settings });
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     let end = sim.run(&problem, setup.initial, &mut ());
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let after = allocations();
     assert!(end.is_ok());
     assert_eq!(sim.steps, 1000);
     assert_eq!(after - before, 0, "{} allocations in 1000 steps", after - before);
+}
+
+#[test]
+fn no_allocation_in_a_controller_tick() {
+    use gpme::{Model, Terms};
+    let model = gpme_models::puma560::Model::default();
+    let mut terms = Terms::<6, 0>::default();
+    let (mut q, qd) = ([0.1; 6], [0.2; 6]);
+    let before = allocations();
+    for k in 0..1000 {
+        q[k % 6] += 1e-3;
+        model.terms(&q, &qd, 0.0, &mut terms);
+        let mut w = [gpme::Wrench::default(); 6];
+        model.joint_wrenches(&q, &qd, &[0.0; 6], &mut w);
+        std::hint::black_box((&terms, &w));
+    }
+    assert_eq!(allocations() - before, 0);
 }

@@ -4,19 +4,19 @@
 use std::time::Instant;
 
 use gpme::runtime::numeric::{Fixed, NumericModel};
-use gpme::runtime::simulate::Settings;
 use gpme::runtime::{consistent_initial_state, Model, Problem, Simulation, Terms};
 use serde_json::Value;
 
 use crate::study::setup_from_json;
 use crate::tool::{unknown_model, ToolError};
 
-/// Medians measured by [`run`].
+/// Medians measured by [`run`]. A model file has no generated code: its `generated_terms_ns`
+/// and `ratio` are `None` and its full run is on the numeric path.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BenchResult {
-    pub generated_terms_ns: f64,
+    pub generated_terms_ns: Option<f64>,
     pub numeric_terms_ns: f64,
-    pub ratio: f64,
+    pub ratio: Option<f64>,
     pub full_run_ms: f64,
 }
 
@@ -50,55 +50,73 @@ fn terms_ns<const N: usize, const M: usize>(model: &impl Model<N, M>, batch: usi
     median(times)
 }
 
+fn full_run_ms<const N: usize, const M: usize>(model: &impl Model<N, M>, data: &Value) -> Result<f64, ToolError> {
+    let setup = setup_from_json::<N>(data).map_err(|e| ToolError(e.to_string()))?;
+    let initial = consistent_initial_state(model, 0.0, setup.initial.q, setup.initial.qd)
+        .map_err(|e| ToolError(e.to_string()))?;
+    let problem = Problem { model, drives: setup.drives, friction: setup.lugre, extra: () };
+    let mut runs = Vec::new();
+    for _ in 0..5 {
+        let start = Instant::now();
+        Simulation::<N, M>::new(setup.settings)
+            .run(&problem, initial, &mut ())
+            .map_err(|e| ToolError(format!("the full run failed: {e}")))?;
+        runs.push(start.elapsed().as_secs_f64() * 1e3);
+    }
+    Ok(median(runs))
+}
+
 fn measure<const N: usize, const M: usize, Mo: Model<N, M> + Default>(
-    name: &'static str,
     info: &'static gpme::runtime::ModelInfo,
     json: &str,
 ) -> Result<BenchResult, ToolError> {
     let model = Mo::default();
     let numeric = Fixed::<N, M>::new(NumericModel::from_json_str(json).map_err(|e| ToolError(e.to_string()))?, info)
         .map_err(|e| ToolError(e.0))?;
-    let generated_terms_ns = terms_ns(&model, 20_000);
+    let generated = terms_ns(&model, 20_000);
     let numeric_terms_ns = terms_ns(&numeric, 500);
     let data: Value = serde_json::from_str(json).map_err(|e| ToolError(e.to_string()))?;
-    let setup = setup_from_json::<N>(&data).map_err(|e| ToolError(format!("{name}: {e}")))?;
-    let initial = consistent_initial_state(&model, 0.0, setup.initial.q, setup.initial.qd)
-        .map_err(|e| ToolError(e.to_string()))?;
-    let problem = Problem { model: &model, drives: setup.drives, friction: setup.lugre, extra: () };
-    let settings = Settings { ..setup.settings };
-    let mut runs = Vec::new();
-    for _ in 0..5 {
-        let start = Instant::now();
-        Simulation::<N, M>::new(settings)
-            .run(&problem, initial, &mut ())
-            .map_err(|e| ToolError(format!("the full run failed: {e}")))?;
-        runs.push(start.elapsed().as_secs_f64() * 1e3);
-    }
     Ok(BenchResult {
-        generated_terms_ns,
+        generated_terms_ns: Some(generated),
         numeric_terms_ns,
-        ratio: numeric_terms_ns / generated_terms_ns,
-        full_run_ms: median(runs),
+        ratio: Some(numeric_terms_ns / generated),
+        full_run_ms: full_run_ms(&model, &data)?,
     })
 }
 
-/// Measures a compiled model (the generated code needs one).
+/// A model file: the numeric path only.
+pub fn measure_numeric<const N: usize, const M: usize>(
+    model: &Fixed<N, M>,
+    data: &Value,
+) -> Result<BenchResult, ToolError> {
+    Ok(BenchResult {
+        generated_terms_ns: None,
+        numeric_terms_ns: terms_ns(model, 500),
+        ratio: None,
+        full_run_ms: full_run_ms(model, data)?,
+    })
+}
+
+/// Measures a compiled model, or a model file on the numeric path.
 pub fn run(name: &str) -> Result<BenchResult, ToolError> {
-    let json = crate::registry::data_json(name).ok_or_else(|| {
-        if name.ends_with(".json") {
-            ToolError(
-                "bench compares generated code with the numeric path: it needs a compiled model, not a model file"
-                    .into(),
-            )
-        } else {
-            ToolError(unknown_model(name))
-        }
-    })?;
+    if name.ends_with(".json") {
+        return crate::tool::with_model_file(name, &BenchFile);
+    }
+    let json = crate::registry::data_json(name).ok_or_else(|| ToolError(unknown_model(name)))?;
     match name {
-        "paper_4link" => measure::<4, 2, crate::paper_4link::Model>("paper_4link", &crate::paper_4link::INFO, json),
-        "puma560" => measure::<6, 0, crate::puma560::Model>("puma560", &crate::puma560::INFO, json),
-        "planar_2r" => measure::<2, 0, crate::planar_2r::Model>("planar_2r", &crate::planar_2r::INFO, json),
-        "panda" => measure::<7, 0, crate::panda::Model>("panda", &crate::panda::INFO, json),
+        "paper_4link" => measure::<4, 2, crate::paper_4link::Model>(&crate::paper_4link::INFO, json),
+        "puma560" => measure::<6, 0, crate::puma560::Model>(&crate::puma560::INFO, json),
+        "planar_2r" => measure::<2, 0, crate::planar_2r::Model>(&crate::planar_2r::INFO, json),
+        "panda" => measure::<7, 0, crate::panda::Model>(&crate::panda::INFO, json),
         _ => Err(ToolError(unknown_model(name))),
+    }
+}
+
+struct BenchFile;
+
+impl crate::tool::FileJob for BenchFile {
+    type Output = BenchResult;
+    fn run<const N: usize, const M: usize>(&self, model: &Fixed<N, M>, data: &Value) -> Result<BenchResult, ToolError> {
+        measure_numeric(model, data)
     }
 }

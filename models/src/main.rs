@@ -40,10 +40,10 @@ struct StudyArgs {
     #[arg(long, value_enum)]
     friction: Option<Friction>,
     /// End time in s (default: the data file's, 1 s for the paper).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     t_end: Option<f64>,
     /// Step in s (default: the data file's, 1e-4 s for the paper).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     h: Option<f64>,
     /// Set a model parameter, NAME=VALUE (repeatable).
     #[arg(long = "param", value_name = "NAME=VALUE")]
@@ -120,30 +120,7 @@ impl<E: std::fmt::Display> From<E> for Fail {
 }
 
 fn unknown_model(name: &str) -> Fail {
-    let near = registry::NAMES
-        .iter()
-        .map(|n| (strsim(name, n), *n))
-        .min()
-        .filter(|(d, _)| *d <= 3)
-        .map(|(_, n)| format!("; did you mean `{n}`?"))
-        .unwrap_or_default();
-    Fail(format!(
-        "unknown model `{name}`{near} (`gpme list` names the models; a path ending in .json loads a model file)"
-    ))
-}
-
-/// Edit distance, for suggestions.
-fn strsim(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1];
-        for (j, cb) in b.iter().enumerate() {
-            cur.push((prev[j] + usize::from(ca != *cb)).min(prev[j + 1] + 1).min(cur[j] + 1));
-        }
-        prev = cur;
-    }
-    prev[b.len()]
+    Fail(tool::unknown_model(name))
 }
 
 fn load(model: &str, numeric: bool) -> Result<Box<dyn DynModel>, Fail> {
@@ -197,6 +174,46 @@ fn read_states(path: &str, n: usize) -> Result<Vec<[Vec<f64>; 3]>, Fail> {
         out.push([get("q", true)?, get("qd", true)?, get("qdd", false)?]);
     }
     Ok(out)
+}
+
+/// A model file is evaluated numerically: its "equations" are its D-H table and inertia, the
+/// data the numeric path composes at run time.
+fn describe_numeric(m: &NumericModel, latex: bool) -> String {
+    let mut s = format!(
+        "{}: evaluated on the numeric path (no generated equations; declare it with gpme_model! for those)\nconvention {:?}, gravity [{}, {}, {}]\n",
+        m.name, m.chain.convention, m.chain.gravity.x, m.chain.gravity.y, m.chain.gravity.z
+    );
+    if latex {
+        s += "\\begin{tabular}{lrrrrr}\njoint & $\\theta$ & $d$ & $a$ & $\\alpha$ & $m$ \\\\\n";
+    }
+    for (j, (c, l)) in m.coordinates.iter().zip(&m.chain.joints).enumerate() {
+        let (theta, d) = match l.kind {
+            gpme::runtime::JointKind::Revolute => (c.clone(), format!("{}", l.d)),
+            gpme::runtime::JointKind::Prismatic => (format!("{}", l.theta), c.clone()),
+        };
+        if latex {
+            s += &format!("{} & {theta} & {d} & {} & {:.6} & {} \\\\\n", j + 1, l.a, l.alpha, l.mass);
+        } else {
+            s += &format!(
+                "joint {} {:?}: theta {theta}, d {d}, a {}, alpha {:.6} rad; mass {}, com [{}, {}, {}]\n",
+                j + 1,
+                l.kind,
+                l.a,
+                l.alpha,
+                l.mass,
+                l.com.x,
+                l.com.y,
+                l.com.z
+            );
+        }
+    }
+    if latex {
+        s += "\\end{tabular}\n";
+    }
+    for c in &m.constraints {
+        s += &format!("constraint {}\n", c.name);
+    }
+    s
 }
 
 /// Prints to stdout; a closed pipe (`gpme ... | head`) ends the output quietly.
@@ -303,10 +320,16 @@ fn run(cli: Cli) -> Result<(), Fail> {
                     "full_run_ms": b.full_run_ms,
                 }))? + "\n"
             } else {
-                format!(
-                    "{model}: M, h, g, A, b in {:.1} ns generated, {:.1} ns numeric ({:.1}x); full run {:.2} ms (medians)\n",
-                    b.generated_terms_ns, b.numeric_terms_ns, b.ratio, b.full_run_ms
-                )
+                match (b.generated_terms_ns, b.ratio) {
+                    (Some(g), Some(r)) => format!(
+                        "{model}: M, h, g, A, b in {g:.1} ns generated, {:.1} ns numeric ({r:.1}x); full run {:.2} ms (medians)\n",
+                        b.numeric_terms_ns, b.full_run_ms
+                    ),
+                    _ => format!(
+                        "{model}: M, h, g, A, b in {:.1} ns on the numeric path (a model file has no generated code); full run {:.2} ms (medians)\n",
+                        b.numeric_terms_ns, b.full_run_ms
+                    ),
+                }
             };
             emit(&text)?;
         }
@@ -336,6 +359,12 @@ fn run(cli: Cli) -> Result<(), Fail> {
                 }
             }
             emit(&(serde_json::to_string_pretty(&out)? + "\n"))?;
+        }
+        Command::Equations { model, latex } if model.ends_with(".json") => {
+            let text =
+                std::fs::read_to_string(&model).map_err(|e| Fail(format!("cannot read model file `{model}`: {e}")))?;
+            let m = NumericModel::from_json_str(&text).map_err(|e| Fail(format!("model file `{model}`: {e}")))?;
+            emit(&describe_numeric(&m, latex))?;
         }
         Command::Equations { model, latex } => {
             let (_, info) = registry::by_name(&model).ok_or_else(|| unknown_model(&model))?;

@@ -182,7 +182,12 @@ fn nearest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Opt
         }
         prev[b.len()]
     }
-    candidates.into_iter().map(|c| (lev(name, c), c)).filter(|(d, c)| *d <= 2.max(c.len() / 3)).min().map(|(_, c)| c)
+    candidates
+        .into_iter()
+        .map(|c| (lev(name, c), c))
+        .filter(|(d, c)| *d <= 1.max(name.len().min(c.len()) / 3))
+        .min()
+        .map(|(_, c)| c)
 }
 
 /// `, did you mean X?` for an unknown name.
@@ -392,24 +397,58 @@ fn leak_info(m: &NumericModel) -> &'static ModelInfo {
     }))
 }
 
-fn numeric<const N: usize, const M: usize>(m: NumericModel, data: &Value, opts: &Options) -> Result<Study, ToolError> {
-    if let Some((name, _)) = opts.params.first() {
-        return fail(format!("--param {name}: a model file has no parameters (edit the file instead)"));
-    }
-    let info = leak_info(&m);
-    let fixed = Fixed::<N, M>::new(m, info).map_err(|e| ToolError(e.0))?;
-    let setup = setup_from_json::<N>(data).map_err(|e| ToolError(format!("{}: {e}", info.name)))?;
-    run_study(&fixed, setup, opts)
+/// Something to do with a model file once its sizes are known.
+pub trait FileJob {
+    type Output;
+    fn run<const N: usize, const M: usize>(&self, model: &Fixed<N, M>, data: &Value)
+        -> Result<Self::Output, ToolError>;
 }
 
-/// Dispatches a model file's sizes to the const-generic runner.
+struct StudyJob<'a>(&'a Options);
+
+impl FileJob for StudyJob<'_> {
+    type Output = Study;
+    fn run<const N: usize, const M: usize>(&self, model: &Fixed<N, M>, data: &Value) -> Result<Study, ToolError> {
+        if let Some((name, _)) = self.0.params.first() {
+            return fail(format!("--param {name}: a model file has no parameters (edit the file instead)"));
+        }
+        let setup = setup_from_json::<N>(data).map_err(|e| ToolError(format!("{}: {e}", model.info.name)))?;
+        run_study(model, setup, self.0)
+    }
+}
+
+fn with_sizes<const N: usize, const M: usize, J: FileJob>(
+    m: NumericModel,
+    data: &Value,
+    job: &J,
+) -> Result<J::Output, ToolError> {
+    let info = leak_info(&m);
+    let fixed = Fixed::<N, M>::new(m, info).map_err(|e| ToolError(e.0))?;
+    job.run(&fixed, data)
+}
+
+/// Dispatches a model file's sizes to const-generic code.
 macro_rules! sizes {
-    ($n:expr, $m:expr, $model:expr, $data:expr, $opts:expr; $(($nn:literal, $mm:literal)),*) => {
+    ($n:expr, $m:expr, $model:expr, $data:expr, $job:expr; $(($nn:literal, $mm:literal)),*) => {
         match ($n, $m) {
-            $(($nn, $mm) => numeric::<$nn, $mm>($model, $data, $opts),)*
+            $(($nn, $mm) => with_sizes::<$nn, $mm, _>($model, $data, $job),)*
             (n, m) => fail(format!("model files with {n} coordinates and {m} constraints are not supported (up to 7 coordinates and 3 constraints)")),
         }
     };
+}
+
+/// Loads a model file and runs `job` on it with its sizes as constants.
+pub fn with_model_file<J: FileJob>(path: &str, job: &J) -> Result<J::Output, ToolError> {
+    let text = std::fs::read_to_string(path).map_err(|e| ToolError(format!("cannot read model file `{path}`: {e}")))?;
+    let data: Value =
+        serde_json::from_str(&text).map_err(|e| ToolError(format!("model file `{path}` is not valid JSON: {e}")))?;
+    let m = NumericModel::from_json(&data).map_err(|e| ToolError(format!("model file `{path}`: {e}")))?;
+    let (n, c) = (m.dof(), m.constraints.len());
+    sizes!(n, c, m, &data, job;
+        (1, 0), (2, 0), (3, 0), (4, 0), (5, 0), (6, 0), (7, 0),
+        (2, 1), (3, 1), (4, 1), (5, 1), (6, 1), (7, 1),
+        (3, 2), (4, 2), (5, 2), (6, 2), (7, 2),
+        (4, 3), (5, 3), (6, 3), (7, 3))
 }
 
 /// Runs the study `opts` describes.
@@ -429,17 +468,7 @@ pub fn simulate(opts: &Options) -> Result<Study, ToolError> {
     }
     let name = opts.model.as_str();
     if name.ends_with(".json") {
-        let text =
-            std::fs::read_to_string(name).map_err(|e| ToolError(format!("cannot read model file `{name}`: {e}")))?;
-        let data: Value = serde_json::from_str(&text)
-            .map_err(|e| ToolError(format!("model file `{name}` is not valid JSON: {e}")))?;
-        let m = NumericModel::from_json(&data).map_err(|e| ToolError(format!("model file `{name}`: {e}")))?;
-        let (n, c) = (m.dof(), m.constraints.len());
-        return sizes!(n, c, m, &data, opts;
-            (1, 0), (2, 0), (3, 0), (4, 0), (5, 0), (6, 0), (7, 0),
-            (2, 1), (3, 1), (4, 1), (5, 1), (6, 1), (7, 1),
-            (3, 2), (4, 2), (5, 2), (6, 2), (7, 2),
-            (4, 3), (5, 3), (6, 3), (7, 3));
+        return with_model_file(name, &StudyJob(opts));
     }
     match name {
         "paper_4link" => generated::<4, 2, crate::paper_4link::Model>(name, opts),
