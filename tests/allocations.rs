@@ -6,7 +6,8 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use gpme::runtime::{Problem, Simulation};
-use gpme_models::{paper_4link, study::paper_setup};
+use gpme_cli::study::paper_setup;
+use gpme_models::paper_4link;
 
 struct Counting;
 

@@ -252,5 +252,5 @@ fn joint_force_maps_reproduce_newton_euler() {
     check_force_map(&puma560::Model::default(), 92);
     check_force_map(&planar_2r::Model::default(), 93);
     check_force_map(&panda::Model::default(), 94);
-    check_force_map(&gpme_models::study::numeric_paper_model(), 95);
+    check_force_map(&gpme_cli::study::numeric_paper_model().unwrap(), 95);
 }

@@ -2,6 +2,7 @@
 
 use gpme::runtime::eval::{DynModel, Evaluation, Generated};
 use gpme::runtime::numeric::NumericModel;
+use gpme_cli::model_file::ModelFile;
 use gpme_tests::{data_file, rel_diff, Rng};
 
 fn flat(m: &[Vec<f64>]) -> Vec<f64> {
@@ -51,7 +52,7 @@ fn compare(generated: &dyn DynModel, numeric: &dyn DynModel, seed: u64, states: 
 
 fn load(file: &str) -> NumericModel {
     let text = std::fs::read_to_string(data_file(file)).unwrap();
-    NumericModel::from_json_str(&text).unwrap()
+    ModelFile::parse(&text).unwrap().numeric_model().unwrap()
 }
 
 #[test]

@@ -5,8 +5,8 @@ use gpme::runtime::{
     consistent_initial_state, Drive, Form, Problem, Profile, SimError, Simulation, Stabilization, State, VecRecorder,
 };
 use gpme::Model;
+use gpme_cli::study::{paper_setup, run_case};
 use gpme_models::paper_4link;
-use gpme_models::study::{paper_setup, run_case};
 use gpme_tests::{rel_diff, Rng};
 
 const Q0_GUESS: [f64; 4] = [0.0, 4.71238898038469, 0.0, 0.3];
@@ -255,7 +255,7 @@ fn numeric_path_run_matches_generated_run() {
     let setup = paper_setup().unwrap();
     let settings = Settings { t_end: 0.1, ..setup.settings };
     let g = run_case(&paper_4link::Model::default(), &setup, settings, true);
-    let n = run_case(&gpme_models::study::numeric_paper_model(), &setup, settings, true);
+    let n = run_case(&gpme_cli::study::numeric_paper_model().unwrap(), &setup, settings, true);
     let (a, b) = (g.outcome.unwrap(), n.outcome.unwrap());
     let d = rel_diff(&a.q, &b.q).max(rel_diff(&a.qd, &b.qd));
     eprintln!("generated vs numeric run, q and qd at 0.1 s: {d:.2e}");

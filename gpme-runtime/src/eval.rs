@@ -1,13 +1,12 @@
 //! One evaluation of every term at a state, for models of any size: what `gpme eval` prints and
 //! what the tests compare between the generated and the numeric path.
 
-use serde::Serialize;
-
 use crate::numeric::NumericModel;
 use crate::{Model, PointKinematics, Terms, Wrench};
 
 /// Every term at one state `(q, qd, qdd, t)`. SI units, radians.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Evaluation {
     pub mass_matrix: Vec<Vec<f64>>,
     /// `C(q, qd) qd`, on the same side as `M qdd`.

@@ -1,5 +1,8 @@
 //! The gpme model library: every model is one `gpme_model!` declaration in its own file under
-//! `robots/`, with the provenance of its data.
+//! `robots/`, with the provenance of its data, and a data file in `data/` (drives, friction,
+//! initial state and integration settings, read by the `gpme` tool).
+//!
+//! This crate depends on `gpme` only, so a controller can embed a model without the tool.
 
 mod robots {
     pub mod panda;
@@ -13,11 +16,4 @@ pub use robots::paper_4link::paper_4link;
 pub use robots::planar_2r::planar_2r;
 pub use robots::puma560::puma560;
 
-pub mod analysis;
-pub mod bench;
-pub mod limits;
-pub mod plots;
 pub mod registry;
-pub mod study;
-pub mod tool;
-pub mod trajectory;

@@ -1,17 +1,15 @@
 //! The independent numeric path: a run-time D-H chain with Newton-Euler, a Jacobian mass
 //! matrix and point kinematics. It is the oracle for generated code and the engine for models
-//! loaded from JSON (the schema of `shared/models/*.json`).
+//! read at run time (the `gpme` tool loads them from model files).
 
 mod chain;
 mod expr;
 mod fixed;
-mod json;
 mod rnea;
 
 pub use chain::{Chain, Convention, Joint, LinkPose};
 pub use expr::{Expr, Jet, ParseError};
 pub use fixed::{Fixed, SizeMismatch};
-pub use json::LoadError;
 
 use nalgebra::{DMatrix, Vector3};
 

@@ -1,10 +1,10 @@
 //! The paper's study: the 4-link manipulator for 1 s, with and without LuGre friction.
 //!
-//! `cargo run --release -p gpme-models --example paper_study`
+//! `cargo run --release -p gpme-cli --example paper_study`
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let start = std::time::Instant::now();
-    let cases = gpme_models::study::paper_study()?;
+    let cases = gpme_cli::study::paper_study()?;
     for case in &cases {
         let s = case.recorder.summary();
         let label = if case.friction { "with friction" } else { "without friction" };

@@ -115,7 +115,7 @@ fn bench_prints_the_json_keys() {
 
 #[test]
 fn a_model_file_works_with_every_subcommand() {
-    let model = concat!(env!("CARGO_MANIFEST_DIR"), "/data/paper_4link.json");
+    let model = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/data/paper_4link.json");
     let out = scratch("file");
     let (code, _, err) =
         gpme(&["simulate", model, "--t-end", "0.02", "--friction", "on", "--out", out.to_str().unwrap()]);
@@ -127,7 +127,7 @@ fn a_model_file_works_with_every_subcommand() {
     let limits = file(&out, "l.toml", "[joints.psi3]\ntorque = 1e6\n");
     let (code, _, err) = gpme(&["check", model, "--t-end", "0.02", "--limits", &limits]);
     assert_eq!(code, 0, "{err}");
-    let puma = concat!(env!("CARGO_MANIFEST_DIR"), "/data/puma560.json");
+    let puma = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/data/puma560.json");
     let (code, text, err) = gpme(&["bench", puma, "--json"]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
@@ -142,6 +142,9 @@ fn bad_input_is_one_line_exit_2_and_leaves_no_files() {
     let unknown_coord = file(&dir, "coord.toml", "[joints.psi9]\nvelocity = 1\n");
     let negative = file(&dir, "neg.toml", "[joints.psi1]\nvelocity = -1\n");
     let blocker = file(&dir, "not_a_folder", "a file where the output folder should go");
+    let paper = include_str!("../../models/data/paper_4link.json");
+    let negative_mass = file(&dir, "mass.json", &paper.replacen("\"mass\": 15.0", "\"mass\": -15.0", 1));
+    let typo = file(&dir, "typo.json", &paper.replacen("\"h_s\"", "\"hs\"", 1));
     let out = dir.join("out");
     let o = out.to_str().unwrap();
     let cases: Vec<(Vec<&str>, &str)> = vec![
@@ -164,6 +167,8 @@ fn bad_input_is_one_line_exit_2_and_leaves_no_files() {
         (vec!["simulate", "paper_4link", "--t-end", "0.01", "--out", &blocker], "cannot create output folder"),
         (vec!["simulate", "/nonexistent/model.json", "--out", o], "cannot read model file"),
         (vec!["bench", "nosuchmodel"], "unknown model"),
+        (vec!["simulate", &negative_mass, "--out", o], "mass.json`: joints[0].mass: must be >= 0, not -15"),
+        (vec!["eval", &typo, "--states", &typo], "typo.json`: integration.hs: unknown field `hs`"),
     ];
     for (args, expect) in cases {
         let (code, stdout, stderr) = gpme(&args);

@@ -1,27 +1,16 @@
 //! One evaluation of M, h, g, A and b, and the paper's whole run: generated code against the
 //! numeric path, in one run; and the macro's expansion time for every model.
 //!
-//! `cargo bench -p gpme-models --bench terms`
+//! `cargo bench -p gpme-cli --bench terms`
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use gpme::runtime::numeric::NumericModel;
 use gpme::{Model, Terms};
-use gpme_models::registry;
-
-fn states<const N: usize>(count: usize) -> Vec<([f64; N], [f64; N])> {
-    let mut x = 0x2545_f491_4f6c_dd1du64;
-    let mut next = move || {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        (x >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
-    };
-    (0..count).map(|_| (std::array::from_fn(|_| next()), std::array::from_fn(|_| next()))).collect()
-}
+use gpme_cli::rng::Rng;
+use gpme_cli::select::numeric_model;
 
 fn terms<const N: usize, const M: usize>(c: &mut Criterion, name: &str, model: &impl Model<N, M>) {
-    let numeric = NumericModel::from_json_str(registry::data_json(name).unwrap()).unwrap();
-    let xs = states::<N>(64);
+    let numeric = numeric_model(name).unwrap();
+    let xs = Rng::new(0x2545_f491_4f6c_dd1d).states::<N>(64);
     let mut g = c.benchmark_group(format!("terms/{name}"));
     g.bench_function("generated", |b| {
         let mut out = Terms::<N, M>::default();
@@ -62,10 +51,10 @@ fn declaration(source: &str) -> proc_macro2::TokenStream {
 
 fn expansion(c: &mut Criterion) {
     let sources = [
-        ("paper_4link", include_str!("../src/robots/paper_4link.rs")),
-        ("puma560", include_str!("../src/robots/puma560.rs")),
-        ("planar_2r", include_str!("../src/robots/planar_2r.rs")),
-        ("panda", include_str!("../src/robots/panda.rs")),
+        ("paper_4link", include_str!("../../models/src/robots/paper_4link.rs")),
+        ("puma560", include_str!("../../models/src/robots/puma560.rs")),
+        ("planar_2r", include_str!("../../models/src/robots/planar_2r.rs")),
+        ("panda", include_str!("../../models/src/robots/panda.rs")),
     ];
     let mut g = c.benchmark_group("expand");
     g.sample_size(10);
@@ -79,10 +68,10 @@ fn expansion(c: &mut Criterion) {
 /// The paper's run (1 s, h = 1e-4, friction on), generated and numeric, side by side; and the
 /// generated run recording every sample.
 fn paper_run(c: &mut Criterion) {
-    use gpme_models::study::{numeric_paper_model, paper_setup, run_case};
+    use gpme_cli::study::{numeric_paper_model, paper_setup, run_case};
     let setup = paper_setup().unwrap();
     let generated = gpme_models::paper_4link::Model::default();
-    let numeric = numeric_paper_model();
+    let numeric = numeric_paper_model().unwrap();
     let problem = |friction| gpme::runtime::Problem { model: &generated, drives: setup.drives, friction, extra: () };
     let mut g = c.benchmark_group("paper_run");
     g.sample_size(10);

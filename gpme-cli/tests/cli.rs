@@ -65,7 +65,7 @@ fn eval_prints_every_key_and_agrees_with_numeric() {
 #[test]
 fn eval_loads_a_model_file() {
     let f = states_file("puma", r#"[{"q": [0, 0.5, 0, 0, 0, 0], "qd": [0, 0, 0, 0, 0, 0]}]"#);
-    let model = concat!(env!("CARGO_MANIFEST_DIR"), "/data/puma560.json");
+    let model = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/data/puma560.json");
     let (code, out, err) = gpme(&["eval", model, "--states", &f]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("joint_torques"));
@@ -81,7 +81,7 @@ fn bad_input_is_one_line_and_exit_2() {
         (vec!["eval", "paper4link", "--states", &good], "did you mean `paper_4link`"),
         (vec!["eval", "paper_4link", "--states", "/nonexistent/states.json"], "cannot read states file"),
         (vec!["eval", "paper_4link", "--states", &short], "has 2 entries"),
-        (vec!["eval", "paper_4link", "--states", &nonfinite], "not a finite number"),
+        (vec!["eval", "paper_4link", "--states", &nonfinite], "[0].q[3]: invalid type: string \"x\", expected f64"),
         (vec!["eval", "paper_4link", "--states", &broken], "not valid JSON"),
         (vec!["frobnicate"], "unrecognized subcommand"),
     ];

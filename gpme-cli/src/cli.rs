@@ -1,0 +1,237 @@
+//! The command line: clap's description of every command, and the one place that turns a
+//! failure into one line on stderr and exit code 2.
+
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use gpme::runtime::Stabilization;
+use gpme_models::registry;
+
+use crate::commands::{bench, equations, eval, list, simulate};
+use crate::limits::Limits;
+use crate::model_file::{FrictionChoice, BAUMGARTE};
+use crate::names::unknown_model;
+use crate::select;
+use crate::ToolError;
+
+#[derive(Parser, Debug)]
+#[command(name = "gpme", version, about = "Reference dynamics of serial manipulators (GPME)")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum Friction {
+    On,
+    Off,
+    Both,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum Stabilize {
+    None,
+    Baumgarte,
+    Projection,
+}
+
+/// What a study runs: shared by `simulate` and `check`.
+#[derive(Args, Debug)]
+struct StudyArgs {
+    /// A compiled model's name, or a model file in the schema of models/data/*.json.
+    model: String,
+    /// Which cases to run (default: the data file's `integration.cases`, else both when the
+    /// model has friction data).
+    #[arg(long, value_enum)]
+    friction: Option<Friction>,
+    /// End time in s (default: the data file's, 1 s for the paper).
+    #[arg(long, allow_hyphen_values = true)]
+    t_end: Option<f64>,
+    /// Step in s (default: the data file's, 1e-4 s for the paper).
+    #[arg(long, allow_hyphen_values = true)]
+    h: Option<f64>,
+    /// Set a model parameter, NAME=VALUE (repeatable).
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    params: Vec<String>,
+    /// Default: the data file's `integration.stabilisation`, else none.
+    #[arg(long, value_enum)]
+    stabilize: Option<Stabilize>,
+    /// Coordinates whose vibration to analyse (repeatable; default psi3, else the last one).
+    #[arg(long = "vibration", value_name = "COORDINATE")]
+    vibration: Vec<String>,
+    /// Start of the vibration window in s (default: end of the drive ramps, else half the run).
+    #[arg(long)]
+    vibration_from: Option<f64>,
+    /// Slower oscillations are the task's motion, not vibration (Hz).
+    #[arg(long = "vibration-min-freq", default_value_t = 10.0)]
+    vibration_min_frequency: f64,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run a task-trajectory study: CSV per case, SVG figures, report.json and a summary table.
+    Simulate {
+        #[command(flatten)]
+        study: StudyArgs,
+        /// Per-joint and per-point limits to report against (TOML).
+        #[arg(long)]
+        limits: Option<String>,
+        /// Output folder.
+        #[arg(long, default_value = "out")]
+        out: String,
+    },
+    /// Run a study and exit 1 when a limit is exceeded (which, by how much, first when).
+    Check {
+        #[command(flatten)]
+        study: StudyArgs,
+        #[arg(long)]
+        limits: String,
+    },
+    /// Median ns per evaluation of the generated and numeric terms, and the time of a full run.
+    Bench {
+        model: String,
+        /// Print {"generated_terms_ns", "numeric_terms_ns", "ratio", "full_run_ms"}.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Name the compiled models.
+    List,
+    /// Evaluate every term at the states of a JSON file and print them as JSON.
+    Eval {
+        /// A compiled model's name, or a model file in the schema of models/data/*.json.
+        model: String,
+        /// JSON array of {"q": [...], "qd": [...], "qdd": [...]} (qdd optional, zero if absent).
+        #[arg(long)]
+        states: String,
+        /// Evaluate with the independent numeric path instead of the generated code.
+        #[arg(long)]
+        numeric: bool,
+    },
+    /// Print a model's generated equations.
+    Equations {
+        model: String,
+        /// LaTeX instead of text.
+        #[arg(long)]
+        latex: bool,
+    },
+}
+
+/// A failure to report as one line with exit code 2, or (empty) an exceeded limit: exit 1.
+struct Fail(String);
+
+impl From<ToolError> for Fail {
+    fn from(e: ToolError) -> Fail {
+        Fail(e.0)
+    }
+}
+
+/// Prints to stdout; a closed pipe (`gpme ... | head`) ends the output quietly.
+fn emit(text: &str) -> Result<(), Fail> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(Fail(format!("cannot write output: {e}"))),
+        _ => Ok(()),
+    }
+}
+
+fn options(a: StudyArgs, limits: Option<&str>) -> Result<simulate::Options, Fail> {
+    let mut o = simulate::Options::new(&a.model);
+    o.friction = a.friction.map(|f| match f {
+        Friction::On => FrictionChoice::On,
+        Friction::Off => FrictionChoice::Off,
+        Friction::Both => FrictionChoice::Both,
+    });
+    (o.t_end, o.h, o.vibration, o.vibration_from) = (a.t_end, a.h, a.vibration, a.vibration_from);
+    o.vibration_min_frequency = a.vibration_min_frequency;
+    o.stabilization = a.stabilize.map(|s| match s {
+        Stabilize::None => Stabilization::None,
+        Stabilize::Baumgarte => BAUMGARTE,
+        Stabilize::Projection => Stabilization::Projection,
+    });
+    for p in &a.params {
+        let Some((name, value)) = p.split_once('=') else {
+            return Err(Fail(format!("--param `{p}`: write NAME=VALUE, e.g. --param b=0.25")));
+        };
+        let v: f64 = value.trim().parse().map_err(|_| Fail(format!("--param {name}: `{value}` is not a number")))?;
+        o.params.push((name.trim().to_string(), v));
+    }
+    if let Some(path) = limits {
+        let text = std::fs::read_to_string(path).map_err(|e| Fail(format!("cannot read limits file `{path}`: {e}")))?;
+        let (coords, points) = model_names(&a.model)?;
+        let l = Limits::parse(&text, &coords, &points)
+            .map_err(|e| Fail(format!("limits file `{path}`: {}", e.trim().replace('\n', " "))))?;
+        o.limits = Some(l);
+    }
+    o.progress = simulate::stderr_is_terminal();
+    Ok(o)
+}
+
+/// Coordinate and point names of a model, for checking a limits file before the run.
+fn model_names(model: &str) -> Result<(Vec<String>, Vec<String>), Fail> {
+    if select::is_file(model) {
+        let m = select::numeric_model(model)?;
+        return Ok((m.coordinates.clone(), m.points.iter().map(|p| p.name.clone()).collect()));
+    }
+    let info = registry::entry(model).ok_or_else(|| Fail(unknown_model(model)))?.info;
+    Ok((
+        info.coordinates.iter().map(|c| c.to_string()).collect(),
+        info.points.iter().map(|p| p.name.to_string()).collect(),
+    ))
+}
+
+fn run(cli: Cli) -> Result<(), Fail> {
+    match cli.command {
+        Command::Simulate { study, limits, out } => {
+            let opts = options(study, limits.as_deref())?;
+            let start = std::time::Instant::now();
+            let s = simulate::simulate(&opts)?;
+            let files = s.write(std::path::Path::new(&out))?;
+            let mut text = s.summary_table();
+            text += &format!("\nwrote {} files to {} in {:.2} s\n", files.len(), out, start.elapsed().as_secs_f64());
+            emit(&text)?;
+        }
+        Command::Check { study, limits } => {
+            let opts = options(study, Some(&limits))?;
+            let s = simulate::simulate(&opts)?;
+            let (text, exceeded) = simulate::check_report(&s);
+            emit(&text)?;
+            if exceeded {
+                return Err(Fail(String::new()));
+            }
+        }
+        Command::Bench { model, json } => {
+            let b = bench::run(&model)?;
+            emit(&bench::text(&model, &b, json))?;
+        }
+        Command::List => emit(&list::text())?,
+        Command::Eval { model, states, numeric } => emit(&eval::run(&model, &states, numeric)?)?,
+        Command::Equations { model, latex } => emit(&equations::text(&model, latex)?)?,
+    }
+    Ok(())
+}
+
+/// The whole tool: parse the arguments, run the command, map the outcome to an exit code.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) if !e.use_stderr() => {
+            let _ = e.print();
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            let msg = e.to_string();
+            eprintln!("gpme: {}", msg.lines().next().unwrap_or("bad arguments").trim_start_matches("error: "));
+            return ExitCode::from(2);
+        }
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        // `check` found an exceeded limit: already said on stdout.
+        Err(Fail(msg)) if msg.is_empty() => ExitCode::from(1),
+        Err(Fail(msg)) => {
+            eprintln!("gpme: {msg}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,339 @@
+//! `gpme simulate` and `gpme check`: set the model up from its data file, run the friction
+//! cases, analyse them, and (for `check`) judge them against limits.
+
+use std::io::IsTerminal;
+use std::time::Instant;
+
+use gpme::runtime::simulate::Settings;
+use gpme::runtime::{
+    consistent_initial_state, Drive, JointKind, Model, ModelInfo, Problem, Profile, Recorder, Sample, Simulation,
+    Stabilization, VecRecorder,
+};
+
+use crate::analysis::{feasibility, vibration};
+use crate::limits::Limits;
+use crate::model_file::{FrictionChoice, ModelFile, Setup};
+use crate::names::did_you_mean;
+use crate::report::{CaseResult, Study};
+use crate::select::{self, Job, Source};
+use crate::trajectory::Trajectory;
+use crate::{fail, ToolError};
+
+/// Everything `gpme simulate` takes.
+#[derive(Clone, Debug)]
+pub struct Options {
+    pub model: String,
+    /// `None`: the data file's `integration.cases`, else both cases when the model has friction
+    /// data, otherwise without friction.
+    pub friction: Option<FrictionChoice>,
+    pub t_end: Option<f64>,
+    pub h: Option<f64>,
+    pub params: Vec<(String, f64)>,
+    /// `None`: the data file's (`integration.stabilisation`), else none.
+    pub stabilization: Option<Stabilization>,
+    /// Coordinates whose vibration is analysed (default: psi3, else the last coordinate).
+    pub vibration: Vec<String>,
+    /// Start of the vibration window (default: the end of the drives' target ramps, else half
+    /// the run).
+    pub vibration_from: Option<f64>,
+    /// Oscillations slower than this (Hz) are the task's motion, not vibration (default 10 Hz).
+    pub vibration_min_frequency: f64,
+    pub limits: Option<Limits>,
+    /// Show a progress bar on stderr (only when it is a terminal and a run takes over 1 s).
+    pub progress: bool,
+}
+
+impl Options {
+    pub fn new(model: &str) -> Options {
+        Options {
+            model: model.to_string(),
+            friction: None,
+            t_end: None,
+            h: None,
+            params: vec![],
+            stabilization: None,
+            vibration: vec![],
+            vibration_from: None,
+            vibration_min_frequency: 10.0,
+            limits: None,
+            progress: false,
+        }
+    }
+}
+
+/// Draws a bar on stderr while a long run goes on.
+struct Progress<'a, R> {
+    inner: &'a mut R,
+    t_end: f64,
+    start: Instant,
+    enabled: bool,
+    shown: bool,
+    last: f64,
+}
+
+impl<const N: usize, const M: usize, R: Recorder<N, M>> Recorder<N, M> for Progress<'_, R> {
+    fn record(&mut self, model: &dyn Model<N, M>, s: &Sample<N, M>) {
+        self.inner.record(model, s);
+        if !self.enabled {
+            return;
+        }
+        let el = self.start.elapsed().as_secs_f64();
+        // Only once the run has taken 0.25 s and is expected to take over a second in all.
+        let expected = if s.t > 0.0 { el * self.t_end / s.t } else { 0.0 };
+        if el > 0.25 && expected > 1.0 && el - self.last > 0.1 {
+            let frac = (s.t / self.t_end).clamp(0.0, 1.0);
+            let filled = (frac * 30.0) as usize;
+            eprint!("\r  [{}{}] {:5.1}%  t = {:.3} s", "#".repeat(filled), " ".repeat(30 - filled), frac * 100.0, s.t);
+            self.shown = true;
+            self.last = el;
+        }
+    }
+}
+
+impl<R> Drop for Progress<'_, R> {
+    fn drop(&mut self) {
+        if self.shown {
+            eprint!("\r{}\r", " ".repeat(60));
+        }
+    }
+}
+
+fn check_positive(name: &str, v: Option<f64>) -> Result<(), ToolError> {
+    match v {
+        Some(x) if !x.is_finite() || x <= 0.0 => fail(format!("--{name} must be a positive finite number, not {x}")),
+        _ => Ok(()),
+    }
+}
+
+/// The settable parameters, for messages.
+fn param_list(info: &ModelInfo) -> String {
+    if info.params.is_empty() {
+        "it has none: all its constants are folded at compile time".into()
+    } else {
+        let names: Vec<&str> = info.params.iter().map(|p| p.name).collect();
+        format!("its parameters are {} (every other constant is folded at compile time)", names.join(", "))
+    }
+}
+
+fn set_params<const N: usize, const M: usize, Mo: Model<N, M>>(
+    model: &mut Mo,
+    params: &[(String, f64)],
+) -> Result<(), ToolError> {
+    let info = model.info();
+    for (name, value) in params {
+        if !value.is_finite() {
+            return fail(format!("--param {name}: the value must be finite, not {value}"));
+        }
+        if model.set_param(name, *value).is_err() {
+            let hint = did_you_mean(name, info.params.iter().map(|p| p.name));
+            return fail(format!("`{name}` is not a parameter of {}{hint}; {}", info.name, param_list(info)));
+        }
+    }
+    Ok(())
+}
+
+/// Runs a study of `model` (already parametrised) with `setup`.
+fn run_study<const N: usize, const M: usize, Mo: Model<N, M>>(
+    model: &Mo,
+    setup: Setup<N>,
+    opts: &Options,
+) -> Result<Study, ToolError> {
+    let info = model.info();
+    let mut settings =
+        Settings { stabilization: opts.stabilization.unwrap_or(setup.settings.stabilization), ..setup.settings };
+    if let Some(h) = opts.h {
+        settings.h = h;
+    }
+    if let Some(t) = opts.t_end {
+        settings.t_end = t;
+    }
+    if settings.h > settings.t_end {
+        return fail(format!("--h {} is longer than the run ({} s)", settings.h, settings.t_end));
+    }
+    if settings.t_end / settings.h > 5e7 {
+        return fail(format!(
+            "{} steps are too many: use a larger --h or a shorter --t-end",
+            (settings.t_end / settings.h).round()
+        ));
+    }
+    let mut notes = Vec::new();
+    let choice = match (opts.friction.or(setup.cases), setup.lugre.is_some()) {
+        (Some(FrictionChoice::On | FrictionChoice::Both), false) => {
+            return fail(format!(
+                "{} has no friction data (`friction_lugre` in its data file): use --friction off",
+                info.name
+            ));
+        }
+        (None, false) => {
+            notes.push(format!("{} has no friction data: only the case without friction was run", info.name));
+            FrictionChoice::Off
+        }
+        (None, true) => FrictionChoice::Both,
+        (Some(c), _) => c,
+    };
+    let initial = consistent_initial_state(model, 0.0, setup.initial.q, setup.initial.qd)
+        .map_err(|e| ToolError(format!("initial conditions: {e}")))?;
+    let initial = gpme::runtime::State { z: setup.initial.z, ..initial };
+    let vib: Vec<usize> = if opts.vibration.is_empty() {
+        let c = info.coordinates.iter().position(|c| *c == "psi3").unwrap_or(N - 1);
+        vec![c]
+    } else {
+        opts.vibration
+            .iter()
+            .map(|name| {
+                info.coordinates.iter().position(|c| c == name).ok_or_else(|| {
+                    ToolError(format!(
+                        "--vibration: `{name}` is not a coordinate of {}{}",
+                        info.name,
+                        did_you_mean(name, info.coordinates.iter().copied())
+                    ))
+                })
+            })
+            .collect::<Result<_, _>>()?
+    };
+    let ramp_end = setup
+        .drives
+        .iter()
+        .filter_map(|d| match d {
+            Drive::Spring { target: Profile::Ramp { t1, .. } | Profile::CosineRamp { t1, .. }, .. } => Some(*t1),
+            Drive::Spring { target: Profile::Step { at, .. }, .. } => Some(*at),
+            _ => None,
+        })
+        .fold(None, |m: Option<f64>, t| Some(m.map_or(t, |m| m.max(t))));
+    let vibration_from = opts.vibration_from.unwrap_or(match ramp_end {
+        Some(t) if t < 0.9 * settings.t_end => t,
+        _ => settings.t_end / 2.0,
+    });
+    let mut cases = Vec::new();
+    let runs: &[(bool, &'static str, &'static str)] = match choice {
+        FrictionChoice::On => &[(true, "friction", "with friction")],
+        FrictionChoice::Off => &[(false, "nofriction", "without friction")],
+        FrictionChoice::Both => &[(true, "friction", "with friction"), (false, "nofriction", "without friction")],
+    };
+    for &(friction, key, label) in runs {
+        let problem =
+            Problem { model, drives: setup.drives, friction: if friction { setup.lugre } else { None }, extra: () };
+        let mut sim = Simulation::<N, M>::new(settings);
+        let mut rec = VecRecorder::default();
+        let start = Instant::now();
+        let outcome = {
+            let mut progress = Progress {
+                inner: &mut rec,
+                t_end: settings.t_end,
+                start,
+                enabled: opts.progress,
+                shown: false,
+                last: 0.0,
+            };
+            sim.run(&problem, initial, &mut progress)
+        };
+        let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+        let stopped = outcome.err().map(|e| e.to_string());
+        if rec.samples.is_empty() {
+            return fail(format!("{label}: {}", stopped.unwrap_or_else(|| "no samples".into())));
+        }
+        let summary = rec.summary();
+        let trajectory = Trajectory::from_recorder(info, &rec, stopped);
+        let vibration = vib
+            .iter()
+            .filter_map(|&j| vibration(&trajectory, j, vibration_from, opts.vibration_min_frequency))
+            .collect();
+        let violations = opts.limits.as_ref().map(|l| l.check(&trajectory)).unwrap_or_default();
+        cases.push(CaseResult {
+            key,
+            label,
+            feasibility: feasibility(&trajectory),
+            trajectory,
+            vibration,
+            violations,
+            max_friction_iterations: sim.max_friction_iterations,
+            energy_balance_error: summary.energy_balance_error,
+            wall_ms,
+        });
+    }
+    let param = |n: &str| model.param(n);
+    let (ellipse, height) =
+        if info.constraints.contains(&"ellipse") { (param("a").zip(param("b")), param("z_a")) } else { (None, None) };
+    Ok(Study {
+        model: info.name.to_string(),
+        revolute: info.joints.iter().map(|j| *j == JointKind::Revolute).collect(),
+        settings,
+        cases,
+        ellipse,
+        height,
+        tip: info.tip.or(if info.points.is_empty() { None } else { Some(0) }),
+        vibration_coordinates: vib,
+        vibration_from,
+        vibration_min_frequency: opts.vibration_min_frequency,
+        notes,
+    })
+}
+
+/// Runs the study `opts` describes.
+pub fn simulate(opts: &Options) -> Result<Study, ToolError> {
+    check_positive("h", opts.h)?;
+    check_positive("t-end", opts.t_end)?;
+    if !(opts.vibration_min_frequency.is_finite() && opts.vibration_min_frequency > 0.0) {
+        return fail(format!(
+            "--vibration-min-freq must be a positive frequency in Hz, not {}",
+            opts.vibration_min_frequency
+        ));
+    }
+    if let Some(t) = opts.vibration_from {
+        if !t.is_finite() || t < 0.0 {
+            return fail(format!("--vibration-from must be a finite time >= 0, not {t}"));
+        }
+    }
+    select::run(&opts.model, StudyJob(opts))
+}
+
+struct StudyJob<'a>(&'a Options);
+
+impl Job for StudyJob<'_> {
+    type Output = Study;
+    fn run<const N: usize, const M: usize, Mo: Model<N, M>>(
+        self,
+        mut model: Mo,
+        file: &ModelFile,
+        source: Source,
+    ) -> Result<Study, ToolError> {
+        match source {
+            Source::File => {
+                if let Some((name, _)) = self.0.params.first() {
+                    return fail(format!("--param {name}: a model file has no parameters (edit the file instead)"));
+                }
+            }
+            Source::Compiled(_) => set_params(&mut model, &self.0.params)?,
+        }
+        let setup = file.setup::<N>().map_err(|e| ToolError(format!("{}: {e}", model.info().name)))?;
+        run_study(&model, setup, self.0)
+    }
+}
+
+/// What `gpme check` prints for a study, and whether a limit was exceeded (or a run stopped).
+pub fn check_report(s: &Study) -> (String, bool) {
+    let mut text = String::new();
+    let mut exceeded = false;
+    for c in &s.cases {
+        for v in &c.violations {
+            exceeded = true;
+            text += &format!(
+                "{}: {} exceeds {} by {:.6} (peak {:.6}), first at t = {:.4} s\n",
+                c.label, v.what, v.limit, v.excess, v.peak, v.first_at
+            );
+        }
+        if let Some(why) = &c.trajectory.stopped {
+            exceeded = true;
+            text += &format!("{}: the run stopped early: {why}\n", c.label);
+        }
+    }
+    if !exceeded {
+        text += &format!("{}: every limit holds ({} case(s))\n", s.model, s.cases.len());
+    }
+    (text, exceeded)
+}
+
+/// Whether a progress bar may be drawn.
+pub fn stderr_is_terminal() -> bool {
+    std::io::stderr().is_terminal()
+}

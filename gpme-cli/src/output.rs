@@ -1,0 +1,91 @@
+//! Writing a study: every file first into a staging folder inside the output folder, then
+//! renamed into place, so that a failure leaves no partial file behind.
+
+use std::path::{Path, PathBuf};
+
+use crate::report::Study;
+use crate::trajectory::Trajectory;
+use crate::{fail, ToolError};
+
+impl Study {
+    /// Writes the CSVs, figures and `report.json` into `out`: first into a staging folder inside
+    /// it, then renamed into place, so a failure leaves no partial file behind.
+    pub fn write(&self, out: &Path) -> Result<Vec<PathBuf>, ToolError> {
+        std::fs::create_dir_all(out)
+            .map_err(|e| ToolError(format!("cannot create output folder `{}`: {e}", out.display())))?;
+        let staging = out.join(format!(".gpme-staging-{}", std::process::id()));
+        std::fs::create_dir_all(&staging)
+            .map_err(|e| ToolError(format!("cannot write into output folder `{}`: {e}", out.display())))?;
+        let result = self.write_files(&staging);
+        let files = match result {
+            Ok(files) => files,
+            Err(e) => {
+                let _ = std::fs::remove_dir_all(&staging);
+                return Err(e);
+            }
+        };
+        let mut placed = Vec::new();
+        for f in &files {
+            let dest = out.join(f.file_name().expect("file names"));
+            if let Err(e) = std::fs::rename(f, &dest) {
+                let _ = std::fs::remove_dir_all(&staging);
+                return fail(format!("cannot move `{}` into place: {e}", dest.display()));
+            }
+            placed.push(dest);
+        }
+        let _ = std::fs::remove_dir_all(&staging);
+        Ok(placed)
+    }
+
+    fn write_files(&self, dir: &Path) -> Result<Vec<PathBuf>, ToolError> {
+        let io = |p: &Path, e: std::io::Error| ToolError(format!("cannot write `{}`: {e}", p.display()));
+        let mut files = Vec::new();
+        for c in &self.cases {
+            let path = dir.join(format!("{}.csv", c.key));
+            std::fs::write(&path, csv(&c.trajectory, &self.revolute)).map_err(|e| io(&path, e))?;
+            files.push(path);
+        }
+        let cases: Vec<(&str, &Trajectory)> = self.cases.iter().map(|c| (c.label, &c.trajectory)).collect();
+        let fig = |name: &str| dir.join(name);
+        let p = fig("fig3_joint_coordinates.svg");
+        crate::plots::joint_coordinates(&p, &cases, &self.revolute).map_err(ToolError)?;
+        files.push(p);
+        if let Some(k) = self.tip {
+            let p = fig("fig4_tip_path.svg");
+            crate::plots::tip_path(&p, &cases, k, self.ellipse, self.height).map_err(ToolError)?;
+            files.push(p);
+        }
+        for &j in &self.vibration_coordinates {
+            let p = fig(&format!("vibration_{}.svg", self.cases[0].trajectory.coordinates[j]));
+            crate::plots::vibration(&p, &cases, j, self.vibration_from, self.vibration_min_frequency, self.revolute[j])
+                .map_err(ToolError)?;
+            files.push(p);
+        }
+        let p = fig("torque_power.svg");
+        crate::plots::torque_and_power(&p, &cases, &self.revolute).map_err(ToolError)?;
+        files.push(p);
+        let p = fig("report.json");
+        let text = serde_json::to_string_pretty(&self.report()).map_err(|e| ToolError(e.to_string()))?;
+        std::fs::write(&p, text + "\n").map_err(|e| io(&p, e))?;
+        files.push(p);
+        Ok(files)
+    }
+}
+
+/// Every recorded quantity at every step, one header row of plain names.
+pub fn csv(tr: &Trajectory, revolute: &[bool]) -> String {
+    let cols = tr.columns(revolute);
+    let mut s = String::with_capacity(tr.len() * cols.len() * 14);
+    s.push_str(&cols.iter().map(|c| c.0.as_str()).collect::<Vec<_>>().join(","));
+    s.push('\n');
+    for i in 0..tr.len() {
+        for (k, c) in cols.iter().enumerate() {
+            if k > 0 {
+                s.push(',');
+            }
+            s.push_str(&format!("{:e}", c.2[i]));
+        }
+        s.push('\n');
+    }
+    s
+}
