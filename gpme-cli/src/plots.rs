@@ -72,12 +72,25 @@ fn panel(
         .light_line_style(WHITE.mix(0.0))
         .draw()
         .map_err(err)?;
-    for (i, (label, x, y)) in lines.iter().enumerate() {
+    labelled_lines(&mut chart, lines.iter().map(|(label, x, y)| (label.as_str(), strided(x, y))))
+}
+
+/// Draws `(label, points)` lines in the case colours, with a legend at the upper right.
+fn labelled_lines<'a, 'l, X, Y, P>(
+    chart: &mut ChartContext<'a, SVGBackend<'a>, Cartesian2d<X, Y>>,
+    lines: impl Iterator<Item = (&'l str, P)>,
+) -> Result<()>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+    P: Iterator<Item = (f64, f64)>,
+{
+    for (i, (label, points)) in lines.enumerate() {
         let c = COLOURS[i % COLOURS.len()];
         chart
-            .draw_series(LineSeries::new(strided(x, y), c.stroke_width(1)))
+            .draw_series(LineSeries::new(points, c.stroke_width(1)))
             .map_err(err)?
-            .label(label.as_str())
+            .label(label)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
     }
     chart
@@ -86,8 +99,7 @@ fn panel(
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .draw()
-        .map_err(err)?;
-    Ok(())
+        .map_err(err)
 }
 
 fn grid(n: usize) -> (usize, usize) {
@@ -230,21 +242,10 @@ pub fn vibration(path: &Path, cases: &Cases, j: usize, from: f64, min_frequency:
         .light_line_style(WHITE.mix(0.0))
         .draw()
         .map_err(err)?;
-    for (i, (label, f, a)) in spectra.iter().enumerate() {
-        let c = COLOURS[i % COLOURS.len()];
-        chart
-            .draw_series(LineSeries::new(f.iter().zip(a).map(|(x, y)| (*x, y.max(lo))), c.stroke_width(1)))
-            .map_err(err)?
-            .label(label.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
-    }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(err)?;
+    labelled_lines(
+        &mut chart,
+        spectra.iter().map(|(label, f, a)| (label.as_str(), f.iter().zip(a).map(move |(x, y)| (*x, y.max(lo))))),
+    )?;
     root.present().map_err(err)
 }
 
