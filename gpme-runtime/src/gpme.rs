@@ -32,19 +32,27 @@ pub struct Split<'a> {
     pub dependent: &'a [usize],
 }
 
-/// `-K_dc^-1 K_ic` from the constraint rows (eq. 11). Fails when `K_dc` is singular: the
-/// chosen dependent coordinates cannot be solved for at this configuration.
-pub fn velocity_map<const N: usize, const M: usize>(
-    a: &[[f64; N]; M],
-    split: Split,
-) -> Result<VelocityMap<N, M>, Singular> {
+/// `K_dc` of eq. (11), factorised. Eq. (12) needs it for `D`, and the position projection and
+/// the initial conditions need it for Newton on `Phi(q) = 0` over the dependent coordinates: one
+/// builder, so that both always agree on which columns of `A` are `K_dc` and in what order (row
+/// `l` of a solve belongs to `split.dependent[l]`). Fails when the chosen dependent coordinates
+/// cannot be solved for at this configuration.
+pub fn factor_kdc<const N: usize, const M: usize>(a: &[[f64; N]; M], split: Split) -> Result<Lu<M>, Singular> {
     let mut kdc = [[0.0; M]; M];
     for k in 0..M {
         for (l, &j) in split.dependent.iter().enumerate() {
             kdc[k][l] = a[k][j];
         }
     }
-    let lu = Lu::new(&kdc)?;
+    Lu::new(&kdc)
+}
+
+/// `D = -K_dc^-1 K_ic` from the constraint rows (eq. 11).
+pub fn velocity_map<const N: usize, const M: usize>(
+    a: &[[f64; N]; M],
+    split: Split,
+) -> Result<VelocityMap<N, M>, Singular> {
+    let lu = factor_kdc(a, split)?;
     let mut d = [[0.0; N]; M];
     for &i in split.independent {
         let mut col = [0.0; M];

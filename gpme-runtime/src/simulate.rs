@@ -6,7 +6,6 @@
 
 use crate::drive::{Drive, Forces};
 use crate::gpme::{self, Gpme, GpmeError, Split};
-use crate::linalg::Lu;
 use crate::lugre::LuGre;
 use crate::record::{Recorder, Sample};
 use crate::{Model, Terms};
@@ -369,6 +368,7 @@ pub fn project<const N: usize, const M: usize, Mo: Model<N, M>>(
 ) -> Result<(), f64> {
     let info = model.info();
     let (ind, dep) = (info.independent, info.dependent);
+    let split = Split { independent: ind, dependent: dep };
     let (mut phi, mut a, mut phi_t) = ([0.0; M], [[0.0; N]; M], [0.0; M]);
     let mut residual = f64::INFINITY;
     for _ in 0..50 {
@@ -381,7 +381,7 @@ pub fn project<const N: usize, const M: usize, Mo: Model<N, M>>(
         if residual <= tolerance {
             break;
         }
-        let lu = kdc(&a, dep).map_err(|_| residual)?;
+        let lu = gpme::factor_kdc(&a, split).map_err(|_| residual)?;
         let mut dx = phi;
         lu.solve(&mut dx);
         for (l, &j) in dep.iter().enumerate() {
@@ -391,7 +391,7 @@ pub fn project<const N: usize, const M: usize, Mo: Model<N, M>>(
     if residual > tolerance {
         return Err(residual);
     }
-    let lu = kdc(&a, dep).map_err(|_| residual)?;
+    let lu = gpme::factor_kdc(&a, split).map_err(|_| residual)?;
     let mut rhs = [0.0; M];
     for k in 0..M {
         rhs[k] = -phi_t[k] - ind.iter().map(|&i| a[k][i] * s.qd[i]).sum::<f64>();
@@ -401,16 +401,6 @@ pub fn project<const N: usize, const M: usize, Mo: Model<N, M>>(
         s.qd[j] = rhs[l];
     }
     Ok(())
-}
-
-fn kdc<const N: usize, const M: usize>(a: &[[f64; N]; M], dep: &[usize]) -> Result<Lu<M>, crate::linalg::Singular> {
-    let mut k = [[0.0; M]; M];
-    for r in 0..M {
-        for (l, &j) in dep.iter().enumerate() {
-            k[r][l] = a[r][j];
-        }
-    }
-    Lu::new(&k)
 }
 
 /// A consistent initial state from the independent coordinates and velocities: the dependent
