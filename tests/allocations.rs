@@ -5,7 +5,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use gpme::runtime::{Problem, Simulation};
+use gpme::runtime::{Problem, Settings, Simulation};
 use gpme_models::{paper_4link, study::paper_setup};
 
 struct Counting;
@@ -37,7 +37,7 @@ fn no_allocation_inside_the_step_loop() {
     let model = paper_4link::Model::default();
     let setup = paper_setup().unwrap();
     let problem = Problem { model: &model, drives: setup.drives, friction: Some(setup.lugre), extra: () };
-    let mut sim = Simulation::<4, 2>::new(gpme::runtime::simulate::Settings { t_end: 0.1, ..setup.settings });
+    let mut sim = Simulation::<4, 2>::new(Settings { t_end: 0.1, ..setup.settings });
     let before = allocations();
     let end = sim.run(&problem, setup.initial, &mut ());
     let after = allocations();

@@ -1,8 +1,8 @@
 //! The reference dynamics: eq. (12) with drives and LuGre friction, integrated by RK4.
 
-use gpme::runtime::simulate::{Evaluation, Settings};
 use gpme::runtime::{
-    consistent_initial_state, Drive, Form, Problem, Profile, SimError, Simulation, Stabilization, State, VecRecorder,
+    consistent_initial_state, Drive, Form, Problem, Profile, RightHandSide, Settings, SimError, Simulation, Stabilization,
+    State, VecRecorder,
 };
 use gpme::Model;
 use gpme_models::paper_4link;
@@ -102,7 +102,7 @@ fn paper_study_runs_both_cases_with_small_residuals_and_converges_in_h() {
         let half = run_case(
             &model,
             &setup,
-            gpme::runtime::simulate::Settings { h: setup.settings.h / 2.0, ..setup.settings },
+            Settings { h: setup.settings.h / 2.0, ..setup.settings },
             friction,
         );
         let end_half = half.outcome.unwrap();
@@ -136,8 +136,8 @@ fn projection_keeps_residuals_below_1e_10() {
 fn both_forms<E: gpme::runtime::Forces<4>>(
     p: &Problem<'_, paper_4link::Model, E, 4>,
     s: &State<4>,
-) -> (Evaluation<4, 2>, Evaluation<4, 2>) {
-    let eval = |form: Form| -> Evaluation<4, 2> {
+) -> (RightHandSide<4, 2>, RightHandSide<4, 2>) {
+    let eval = |form: Form| -> RightHandSide<4, 2> {
         let mut sim = Simulation::<4, 2>::new(Settings { form, ..Settings::default() });
         sim.evaluate(p, s).unwrap_or_else(|e| panic!("{e} at {s:?}"))
     };

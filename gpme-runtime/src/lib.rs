@@ -15,6 +15,7 @@ mod model;
 pub mod numeric;
 pub mod record;
 pub mod simulate;
+pub mod state;
 
 pub use drive::{Drive, Forces, Profile};
 pub use lugre::LuGre;
@@ -24,4 +25,5 @@ pub use model::{
 #[cfg(feature = "std")]
 pub use record::VecRecorder;
 pub use record::{PointMotion, Recorder, Sample, Summary};
-pub use simulate::{consistent_initial_state, Form, Problem, SimError, Simulation, Stabilization, State};
+pub use simulate::{consistent_initial_state, Form, Problem, Settings, SimError, Simulation, Stabilization};
+pub use state::{RightHandSide, State};

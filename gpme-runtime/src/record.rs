@@ -1,7 +1,7 @@
 //! What a run records: one [`Sample`] per step, handed to a [`Recorder`].
 
 use crate::gpme;
-use crate::simulate::{Evaluation, State};
+use crate::state::{RightHandSide, State};
 use crate::{Model, PointKinematics};
 
 /// Everything known at one step.
@@ -39,7 +39,7 @@ pub struct Sample<const N: usize, const M: usize> {
 }
 
 impl<const N: usize, const M: usize> Sample<N, M> {
-    pub fn new<Mo: Model<N, M> + ?Sized>(model: &Mo, s: &State<N>, e: &Evaluation<N, M>) -> Sample<N, M> {
+    pub fn new<Mo: Model<N, M> + ?Sized>(model: &Mo, s: &State<N>, e: &RightHandSide<N, M>) -> Sample<N, M> {
         let mut f = [0.0; N];
         for j in 0..N {
             f[j] = e.applied[j] + e.friction[j] - e.terms.coriolis[j] - e.terms.gravity[j];

@@ -8,6 +8,7 @@ use crate::drive::{Drive, Forces};
 use crate::gpme::{self, Gpme, GpmeError, Split};
 use crate::lugre::LuGre;
 use crate::record::{Recorder, Sample};
+use crate::state::{RightHandSide, State};
 use crate::{Model, Terms};
 
 /// How constraint drift is handled. The paper integrates without stabilisation.
@@ -65,15 +66,6 @@ impl Default for Settings {
     }
 }
 
-/// What is integrated: time, coordinates, velocities and bristle states.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct State<const N: usize> {
-    pub t: f64,
-    pub q: [f64; N],
-    pub qd: [f64; N],
-    pub z: [f64; N],
-}
-
 /// A model with its drives, optional friction and extra forces.
 #[derive(Clone, Copy, Debug)]
 pub struct Problem<'a, Mo, E, const N: usize> {
@@ -129,22 +121,6 @@ impl<const N: usize> core::fmt::Display for SimError<N> {
 #[cfg(feature = "std")]
 impl<const N: usize> std::error::Error for SimError<N> {}
 
-/// Everything computed at one evaluation of the right-hand side.
-#[derive(Clone, Copy, Debug)]
-pub struct Evaluation<const N: usize, const M: usize> {
-    pub terms: Terms<N, M>,
-    pub qdd: [f64; N],
-    pub zdot: [f64; N],
-    /// Generalised friction forces (opposing the motion).
-    pub friction: [f64; N],
-    pub normal_force: [f64; N],
-    /// Drive and extra forces.
-    pub applied: [f64; N],
-    /// Constraint bias actually used (with Baumgarte terms if any).
-    pub bias: [f64; M],
-    pub friction_iterations: usize,
-}
-
 /// Workspace of a run: the warm start of the friction loop and the run's statistics.
 #[derive(Clone, Copy, Debug)]
 pub struct Simulation<const N: usize, const M: usize> {
@@ -169,7 +145,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         &mut self,
         p: &Problem<Mo, E, N>,
         s: &State<N>,
-    ) -> Result<Evaluation<N, M>, SimError<N>> {
+    ) -> Result<RightHandSide<N, M>, SimError<N>> {
         let model = p.model;
         let info = model.info();
         let split = Split { independent: info.independent, dependent: info.dependent };
@@ -279,7 +255,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         }
         self.warm_normal_force = normal;
         self.max_friction_iterations = self.max_friction_iterations.max(iterations);
-        Ok(Evaluation {
+        Ok(RightHandSide {
             terms,
             qdd,
             zdot,
@@ -296,10 +272,10 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         &mut self,
         p: &Problem<Mo, E, N>,
         s: &State<N>,
-    ) -> Result<(State<N>, Evaluation<N, M>), SimError<N>> {
+    ) -> Result<(State<N>, RightHandSide<N, M>), SimError<N>> {
         let h = self.settings.h;
         let k1 = self.evaluate(p, s)?;
-        let stage = |d: &Evaluation<N, M>, dqd: &[f64; N], c: f64| {
+        let stage = |d: &RightHandSide<N, M>, dqd: &[f64; N], c: f64| {
             let mut x = *s;
             x.t = s.t + c;
             for j in 0..N {
