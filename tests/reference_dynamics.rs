@@ -1,8 +1,8 @@
 //! The reference dynamics: eq. (12) with drives and LuGre friction, integrated by RK4.
 
 use gpme::runtime::{
-    consistent_initial_state, Drive, Form, Problem, Profile, RightHandSide, Settings, SimError, Simulation, Stabilization,
-    State, VecRecorder,
+    consistent_initial_state, Drive, Form, Problem, Profile, RightHandSide, Settings, SimError, Simulation,
+    Stabilization, State, VecRecorder,
 };
 use gpme::Model;
 use gpme_models::paper_4link;
@@ -99,12 +99,7 @@ fn paper_study_runs_both_cases_with_small_residuals_and_converges_in_h() {
             s.max_phi, s.max_phi_dot, case.max_friction_iterations, s.energy_balance_error, s.work
         );
         assert!(s.max_phi < 1e-9 && s.max_phi_dot < 1e-8, "unstabilised residuals {} {}", s.max_phi, s.max_phi_dot);
-        let half = run_case(
-            &model,
-            &setup,
-            Settings { h: setup.settings.h / 2.0, ..setup.settings },
-            friction,
-        );
+        let half = run_case(&model, &setup, Settings { h: setup.settings.h / 2.0, ..setup.settings }, friction);
         let end_half = half.outcome.unwrap();
         let change = end.q.iter().zip(&end_half.q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         eprintln!("friction {friction}: halving h changes q(1 s) by {change:.2e}");
