@@ -1,0 +1,88 @@
+//! The friction loop. LuGre friction (eq. 7-8) is proportional to each joint's normal force
+//! `f_n`, which Newton-Euler gives from `qdd`, which eq. (12) gives from the friction: a fixed
+//! point in `f_n`. Every iteration re-solves eq. (12) for new forces only (the factorisation is
+//! kept by the caller), and gets `f_n` from the generated affine joint-force map, evaluated once
+//! per state because Newton-Euler is linear in `qdd`.
+
+use super::{finite, Settings, SimError};
+use crate::gpme;
+use crate::lugre::LuGre;
+use crate::state::State;
+use crate::Model;
+
+/// The fixed point the loop found.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Resolved<const N: usize> {
+    pub qdd: [f64; N],
+    /// Generalised friction forces at the fixed point.
+    pub friction: [f64; N],
+    pub normal_force: [f64; N],
+    pub iterations: usize,
+}
+
+/// Iterates from the normal forces `warm` (the last stage's, which are close) until no `f_n`
+/// changes by more than `settings.friction_tolerance * (1 + |f_n|)`. `mu` are the LuGre
+/// coefficients at `s`, which do not depend on `f_n`; `solve` gives `qdd` for friction forces.
+pub(super) fn resolve<const N: usize, const M: usize, Mo: Model<N, M>>(
+    model: &Mo,
+    s: &State<N>,
+    lugre: &[LuGre; N],
+    mu: &[f64; N],
+    warm: [f64; N],
+    settings: &Settings,
+    solve: impl Fn(&[f64; N]) -> Result<[f64; N], SimError<N>>,
+) -> Result<Resolved<N>, SimError<N>> {
+    let (mut force0, mut force1) = ([[0.0; 3]; N], [[[0.0; N]; 3]; N]);
+    model.joint_force_map(&s.q, &s.qd, &mut force0, &mut force1);
+    let mut friction = [0.0; N];
+    let mut normal = warm;
+    let mut iterations = 0;
+    let (mut relaxation, mut previous_residual) = (1.0f64, [0.0; N]);
+    loop {
+        for j in 0..N {
+            friction[j] = lugre[j].force(mu[j], normal[j]);
+        }
+        let qdd = solve(&friction)?;
+        iterations += 1;
+        let mut f_new = [0.0; N];
+        let mut change = 0.0f64;
+        for j in 0..N {
+            let fx = force0[j][0] + gpme::dot(&force1[j][0], &qdd);
+            let fy = force0[j][1] + gpme::dot(&force1[j][1], &qdd);
+            f_new[j] = crate::math::sqrt(fx * fx + fy * fy);
+            change = change.max((f_new[j] - normal[j]).abs() / (1.0 + f_new[j].abs()));
+        }
+        if !change.is_finite() || !finite(&qdd) {
+            return Err(SimError::NonFinite { t: s.t, last: *s });
+        }
+        if change <= settings.friction_tolerance {
+            return Ok(Resolved { qdd, friction, normal_force: f_new, iterations });
+        }
+        // Plain substitution oscillates or diverges when friction feeds back strongly on the
+        // normal forces: Aitken's dynamic relaxation (as in partitioned fluid-structure
+        // coupling) scales each update by a factor fitted to the last two residuals
+        // r = f_n(new) - f_n.
+        let mut r = [0.0; N];
+        for j in 0..N {
+            r[j] = f_new[j] - normal[j];
+        }
+        if iterations > 1 {
+            let (mut num, mut den) = (0.0, 0.0);
+            for j in 0..N {
+                let dr = r[j] - previous_residual[j];
+                num += previous_residual[j] * dr;
+                den += dr * dr;
+            }
+            if den > 0.0 {
+                relaxation = (-relaxation * num / den).clamp(-2.0, 2.0);
+            }
+        }
+        previous_residual = r;
+        for j in 0..N {
+            normal[j] += relaxation * r[j];
+        }
+        if iterations >= settings.friction_max_iterations {
+            return Err(SimError::FrictionNotConverged { t: s.t, iterations, change, last: *s });
+        }
+    }
+}

@@ -1,0 +1,71 @@
+//! What is solved and how, as plain data: the model with its forces ([`Problem`]) and the
+//! integration settings ([`Settings`]). Neither holds state or workspace, so one problem can be
+//! run with several settings, or from several states, without rebuilding anything.
+
+use crate::drive::Drive;
+use crate::lugre::LuGre;
+
+/// How constraint drift is handled. The paper integrates without stabilisation.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum Stabilization {
+    #[default]
+    None,
+    /// `A qdd + b + 2 alpha dPhi/dt + beta^2 Phi = 0`.
+    Baumgarte { alpha: f64, beta: f64 },
+    /// After every step, Newton on the dependent coordinates to `Phi = 0`, then the dependent
+    /// velocities from `dPhi/dt = 0`.
+    Projection,
+}
+
+/// Which form of the equations gives `qdd`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Form {
+    /// The GPME of eq. (12): projected rows plus constraint rows, one `N`-by-`N` solve.
+    #[default]
+    Projected,
+    /// `[M A'; A 0][qdd; -lambda] = [F; -b]`.
+    Multipliers,
+}
+
+/// Integration settings. Defaults are the paper's: RK4 with `h = 1e-4 s` for 1 s, no
+/// stabilisation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Settings {
+    /// Step (s).
+    pub h: f64,
+    /// End time (s).
+    pub t_end: f64,
+    pub stabilization: Stabilization,
+    pub form: Form,
+    /// The friction loop stops when no normal force changes by more than
+    /// `friction_tolerance * (1 + |f_n|)` between iterations.
+    pub friction_tolerance: f64,
+    /// Iteration cap of the friction loop.
+    pub friction_max_iterations: usize,
+    /// Tolerance of the position projection (max |Phi|).
+    pub projection_tolerance: f64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            h: 1e-4,
+            t_end: 1.0,
+            stabilization: Stabilization::None,
+            form: Form::Projected,
+            friction_tolerance: 1e-10,
+            friction_max_iterations: 100,
+            projection_tolerance: 1e-12,
+        }
+    }
+}
+
+/// A model with its drives, optional friction and extra forces.
+#[derive(Clone, Copy, Debug)]
+pub struct Problem<'a, Mo, E, const N: usize> {
+    pub model: &'a Mo,
+    pub drives: [Drive; N],
+    /// LuGre parameters per joint; `None` runs without friction.
+    pub friction: Option<[LuGre; N]>,
+    pub extra: E,
+}
