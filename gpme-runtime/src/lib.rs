@@ -20,7 +20,8 @@ pub mod state;
 pub use drive::{Drive, Forces, Profile};
 pub use lugre::LuGre;
 pub use model::{
-    JointKind, Model, ModelInfo, OpCounts, ParamInfo, PointInfo, PointKinematics, Terms, UnknownParam, Wrench,
+    Convention, JointKind, Model, ModelInfo, OpCounts, ParamInfo, PointInfo, PointKinematics, Terms, UnknownParam,
+    Wrench,
 };
 #[cfg(feature = "std")]
 pub use record::VecRecorder;

@@ -12,6 +12,16 @@ pub enum JointKind {
     Prismatic,
 }
 
+/// D-H convention of a chain. Next to [`JointKind`] and outside `numeric` so that the core
+/// (`no_std`) has the one D-H vocabulary that both the numeric path and model descriptions use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Convention {
+    /// `T_i = Rz(theta) Tz(d) Tx(a) Rx(alpha)`.
+    Standard,
+    /// Craig: `T_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta) Tz(d)`.
+    Modified,
+}
+
 /// Operation counts of one generated function, after common-subexpression elimination.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct OpCounts {

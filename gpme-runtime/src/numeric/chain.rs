@@ -6,16 +6,7 @@
 
 use nalgebra::{Matrix3, Matrix4, Vector3};
 
-use crate::JointKind;
-
-/// D-H convention of a chain.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Convention {
-    /// `T_i = Rz(theta) Tz(d) Tx(a) Rx(alpha)`.
-    Standard,
-    /// Craig: `T_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta) Tz(d)`.
-    Modified,
-}
+use crate::{Convention, JointKind};
 
 /// One D-H row with its link's inertia. For a revolute joint `theta = q + offset`; for a
 /// prismatic joint `d = q + offset`; the other entry is the constant given.

@@ -8,7 +8,10 @@ mod fixed;
 mod json;
 mod rnea;
 
-pub use chain::{Chain, Convention, Joint, LinkPose};
+/// The old path of [`crate::Convention`], kept while the JSON loader moves out of the runtime
+/// (it and `tests/engine_properties.rs` name it here); new code uses the crate root.
+pub use crate::Convention;
+pub use chain::{Chain, Joint, LinkPose};
 pub use expr::{Expr, Jet, ParseError};
 pub use fixed::{Fixed, SizeMismatch};
 pub use json::LoadError;
