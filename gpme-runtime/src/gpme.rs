@@ -13,6 +13,11 @@
 //! completed by the acceleration-level constraints `A qdd = -b` (eq. 10.3-10.4): one `N`-by-`N`
 //! system.
 //!
+//! The multiplier form `[M A'; A 0][qdd; -lambda] = [F; -b]` is not in the paper; it is here as
+//! an independent check of eq. (12) and for the constraint forces: `lambda` are the Lagrange
+//! multipliers of the constraint rows, and `A' lambda` the generalised forces the constraints
+//! exert (what actuators at the joints would have to supply to realise the programmed motion).
+//!
 //! Eq. (12) as printed also carries `sum_j qd_j dQ_j/dqd_i` next to `Q_i`. That term is not part
 //! of the GPME: for first-order constraints they are Maggi's projected Lagrange equations, in
 //! which the applied forces enter only as `Q`. Kept, it would count a viscous force twice (a
@@ -127,9 +132,9 @@ impl<const N: usize, const M: usize> Gpme<N, M> {
     }
 }
 
-/// The multiplier form `[M A'; A 0][qdd; -lambda] = [F; -b]`, solved through the Schur
-/// complement `A M^-1 A'`: returns `(qdd, lambda)`. `A' lambda` are the generalised constraint
-/// forces.
+/// The multiplier form, solved by block elimination through the Schur complement `A M^-1 A'`:
+/// the factorisations stay of size `N` and `M`, since stable Rust cannot name an `Lu<{N + M}>`
+/// for generic sizes. Returns `(qdd, lambda)`.
 pub fn multiplier_form<const N: usize, const M: usize>(
     terms: &Terms<N, M>,
     f: &[f64; N],

@@ -1,6 +1,19 @@
 //! Runtime of gpme: the [`Model`] trait that generated models implement, the math shims their
 //! code calls, the reference dynamics (eq. 12 of the paper with drives and LuGre friction,
 //! integrated by RK4), and an independent numeric path over a run-time D-H chain.
+//!
+//! Each module uses only modules further down this table, so there are no import cycles:
+//!
+//! | module | what |
+//! |---|---|
+//! | `numeric`, `eval` (`std`) | the numeric path; one evaluation of every term, any size |
+//! | [`simulate`] | one right-hand side, the friction loop, RK4, stabilisation and initial conditions |
+//! | [`record`] | samples of a run, recorders, the run's summary |
+//! | [`state`] | the integrated state and the right-hand side at a state |
+//! | [`gpme`] | eq. (11) (`K_dc`, `D`) and eq. (12), and the multiplier form |
+//! | [`drive`], [`lugre`] | applied forces: drives, user forces, LuGre friction (eq. 6-8) |
+//! | `model` | the [`Model`] trait and the types generated code writes into |
+//! | [`linalg`], [`math`] | fixed-size LU; float functions from `std` or `libm` |
 #![cfg_attr(not(feature = "std"), no_std)]
 
 pub mod drive;

@@ -20,7 +20,7 @@ pub struct Sample<const N: usize, const M: usize> {
     pub normal_force: [f64; N],
     /// Drive and extra forces.
     pub applied: [f64; N],
-    /// Lagrange multipliers: `A' lambda` are the generalised constraint forces.
+    /// The Lagrange multipliers of the constraint rows (see [`crate::gpme`]).
     pub lambda: [f64; M],
     /// `A' lambda`: what actuators at the joints would supply to realise the constraints.
     pub constraint_force: [f64; N],
@@ -39,6 +39,9 @@ pub struct Sample<const N: usize, const M: usize> {
 }
 
 impl<const N: usize, const M: usize> Sample<N, M> {
+    /// The sample at `s` from its right-hand side `e`. The multipliers, powers and residuals are
+    /// computed here and not in the right-hand side because only recorded states need them, not
+    /// the inner stages of RK4.
     pub fn new<Mo: Model<N, M> + ?Sized>(model: &Mo, s: &State<N>, e: &RightHandSide<N, M>) -> Sample<N, M> {
         let mut f = [0.0; N];
         for j in 0..N {

@@ -1,5 +1,5 @@
-//! Why a run stops early. The variants carry the last good state so that a caller can report
-//! where the motion became infeasible, and the recorder keeps the trajectory up to there.
+//! [`SimError`]: a small `Copy` enum with fields rather than a boxed error, so that it works
+//! without `std` and does not allocate in the step loop.
 
 use crate::gpme::GpmeError;
 use crate::state::State;

@@ -23,7 +23,8 @@ pub enum Form {
     /// The GPME of eq. (12): projected rows plus constraint rows, one `N`-by-`N` solve.
     #[default]
     Projected,
-    /// `[M A'; A 0][qdd; -lambda] = [F; -b]`.
+    /// The multiplier form `[M A'; A 0][qdd; -lambda] = [F; -b]` (see [`crate::gpme`]): an
+    /// independent check of eq. (12).
     Multipliers,
 }
 
