@@ -1,8 +1,8 @@
 //! The reference dynamics: eq. (12) with drives and LuGre friction, integrated by RK4.
 
-use gpme::runtime::simulate::{Evaluation, Settings};
 use gpme::runtime::{
-    consistent_initial_state, Drive, Form, Problem, Profile, SimError, Simulation, Stabilization, State, VecRecorder,
+    consistent_initial_state, Drive, Form, Problem, Profile, RightHandSide, Settings, SimError, Simulation,
+    Stabilization, State, VecRecorder,
 };
 use gpme::Model;
 use gpme_cli::study::{paper_setup, run_case};
@@ -99,12 +99,7 @@ fn paper_study_runs_both_cases_with_small_residuals_and_converges_in_h() {
             s.max_phi, s.max_phi_dot, case.max_friction_iterations, s.energy_balance_error, s.work
         );
         assert!(s.max_phi < 1e-9 && s.max_phi_dot < 1e-8, "unstabilised residuals {} {}", s.max_phi, s.max_phi_dot);
-        let half = run_case(
-            &model,
-            &setup,
-            gpme::runtime::simulate::Settings { h: setup.settings.h / 2.0, ..setup.settings },
-            friction,
-        );
+        let half = run_case(&model, &setup, Settings { h: setup.settings.h / 2.0, ..setup.settings }, friction);
         let end_half = half.outcome.unwrap();
         let change = end.q.iter().zip(&end_half.q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         eprintln!("friction {friction}: halving h changes q(1 s) by {change:.2e}");
@@ -136,8 +131,8 @@ fn projection_keeps_residuals_below_1e_10() {
 fn both_forms<E: gpme::runtime::Forces<4>>(
     p: &Problem<'_, paper_4link::Model, E, 4>,
     s: &State<4>,
-) -> (Evaluation<4, 2>, Evaluation<4, 2>) {
-    let eval = |form: Form| -> Evaluation<4, 2> {
+) -> (RightHandSide<4, 2>, RightHandSide<4, 2>) {
+    let eval = |form: Form| -> RightHandSide<4, 2> {
         let mut sim = Simulation::<4, 2>::new(Settings { form, ..Settings::default() });
         sim.evaluate(p, s).unwrap_or_else(|e| panic!("{e} at {s:?}"))
     };

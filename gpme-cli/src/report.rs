@@ -1,7 +1,7 @@
 //! A study's results: per case the trajectory and its analyses; `report.json` and the summary
 //! table printed on the terminal.
 
-use gpme::runtime::simulate::Settings;
+use gpme::runtime::Settings;
 use serde_json::{json, Value};
 
 use crate::analysis::{Feasibility, Vibration};

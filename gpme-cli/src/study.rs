@@ -4,7 +4,7 @@
 //! Table 1 with the assumed joint diameters, RK4 with `h = 1e-4 s` for 1 s, no stabilisation.
 
 use gpme::runtime::numeric::Fixed;
-use gpme::runtime::simulate::Settings;
+use gpme::runtime::Settings;
 use gpme::runtime::{Drive, LuGre, Model, Problem, SimError, Simulation, State, VecRecorder};
 use gpme_models::{paper_4link, registry};
 

@@ -13,6 +13,11 @@
 //! completed by the acceleration-level constraints `A qdd = -b` (eq. 10.3-10.4): one `N`-by-`N`
 //! system.
 //!
+//! The multiplier form `[M A'; A 0][qdd; -lambda] = [F; -b]` is not in the paper; it is here as
+//! an independent check of eq. (12) and for the constraint forces: `lambda` are the Lagrange
+//! multipliers of the constraint rows, and `A' lambda` the generalised forces the constraints
+//! exert (what actuators at the joints would have to supply to realise the programmed motion).
+//!
 //! Eq. (12) as printed also carries `sum_j qd_j dQ_j/dqd_i` next to `Q_i`. That term is not part
 //! of the GPME: for first-order constraints they are Maggi's projected Lagrange equations, in
 //! which the applied forces enter only as `Q`. Kept, it would count a viscous force twice (a
@@ -32,19 +37,27 @@ pub struct Split<'a> {
     pub dependent: &'a [usize],
 }
 
-/// `-K_dc^-1 K_ic` from the constraint rows (eq. 11). Fails when `K_dc` is singular: the
-/// chosen dependent coordinates cannot be solved for at this configuration.
-pub fn velocity_map<const N: usize, const M: usize>(
-    a: &[[f64; N]; M],
-    split: Split,
-) -> Result<VelocityMap<N, M>, Singular> {
+/// `K_dc` of eq. (11), factorised. Eq. (12) needs it for `D`, and the position projection and
+/// the initial conditions need it for Newton on `Phi(q) = 0` over the dependent coordinates: one
+/// builder, so that both always agree on which columns of `A` are `K_dc` and in what order (row
+/// `l` of a solve belongs to `split.dependent[l]`). Fails when the chosen dependent coordinates
+/// cannot be solved for at this configuration.
+pub fn factor_kdc<const N: usize, const M: usize>(a: &[[f64; N]; M], split: Split) -> Result<Lu<M>, Singular> {
     let mut kdc = [[0.0; M]; M];
     for k in 0..M {
         for (l, &j) in split.dependent.iter().enumerate() {
             kdc[k][l] = a[k][j];
         }
     }
-    let lu = Lu::new(&kdc)?;
+    Lu::new(&kdc)
+}
+
+/// `D = -K_dc^-1 K_ic` from the constraint rows (eq. 11).
+pub fn velocity_map<const N: usize, const M: usize>(
+    a: &[[f64; N]; M],
+    split: Split,
+) -> Result<VelocityMap<N, M>, Singular> {
+    let lu = factor_kdc(a, split)?;
     let mut d = [[0.0; N]; M];
     for &i in split.independent {
         let mut col = [0.0; M];
@@ -119,9 +132,9 @@ impl<const N: usize, const M: usize> Gpme<N, M> {
     }
 }
 
-/// The multiplier form `[M A'; A 0][qdd; -lambda] = [F; -b]`, solved through the Schur
-/// complement `A M^-1 A'`: returns `(qdd, lambda)`. `A' lambda` are the generalised constraint
-/// forces.
+/// The multiplier form, solved by block elimination through the Schur complement `A M^-1 A'`:
+/// the factorisations stay of size `N` and `M`, since stable Rust cannot name an `Lu<{N + M}>`
+/// for generic sizes. Returns `(qdd, lambda)`.
 pub fn multiplier_form<const N: usize, const M: usize>(
     terms: &Terms<N, M>,
     f: &[f64; N],

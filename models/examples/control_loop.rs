@@ -48,7 +48,7 @@ fn main() {
         // Plant: the torque held for one period (zero-order hold), integrated by RK4.
         let drives = tau.map(Drive::Constant);
         let problem = Problem { model: &model, drives, friction: None, extra: () };
-        let mut sim = Simulation::<6, 0>::new(gpme::runtime::simulate::Settings { h: dt / 10.0, ..Default::default() });
+        let mut sim = Simulation::<6, 0>::new(gpme::runtime::Settings { h: dt / 10.0, ..Default::default() });
         for _ in 0..10 {
             plant = sim.step(&problem, &plant).expect("the Puma's mass matrix is regular").0;
         }

@@ -4,7 +4,7 @@
 use std::io::IsTerminal;
 use std::time::Instant;
 
-use gpme::runtime::simulate::Settings;
+use gpme::runtime::Settings;
 use gpme::runtime::{
     consistent_initial_state, Drive, JointKind, Model, ModelInfo, Problem, Profile, Recorder, Sample, Simulation,
     Stabilization, VecRecorder,

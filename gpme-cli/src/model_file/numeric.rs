@@ -1,10 +1,8 @@
 //! A model file's geometry and inertia as a [`NumericModel`], the engine for models that are not
 //! compiled in.
 
-use gpme::runtime::numeric::{
-    Chain, Convention as ChainConvention, Expr, Joint, NumericConstraint, NumericModel, NumericPoint,
-};
-use gpme::runtime::JointKind;
+use gpme::runtime::numeric::{Chain, Expr, Joint, NumericConstraint, NumericModel, NumericPoint};
+use gpme::runtime::{Convention as ChainConvention, JointKind};
 use nalgebra::{Matrix3, Vector3};
 
 use super::{ConstraintEntry, Convention, FileError, JointType, ModelFile, NumberOrName};

@@ -1,6 +1,6 @@
 //! A model file's study settings: drives, LuGre friction, initial state and integration.
 
-use gpme::runtime::simulate::Settings;
+use gpme::runtime::Settings;
 use gpme::runtime::{Drive, LuGre, Profile, Stabilization, State};
 
 use super::validate::joint_index;

@@ -7,7 +7,7 @@ mod expr;
 mod fixed;
 mod rnea;
 
-pub use chain::{Chain, Convention, Joint, LinkPose};
+pub use chain::{Chain, Joint, LinkPose};
 pub use expr::{Expr, Jet, ParseError};
 pub use fixed::{Fixed, SizeMismatch};
 
