@@ -1,9 +1,9 @@
 //! Properties of the symbolic engine on random expressions and random chains.
 
 use gpme_gen::diff::Differ;
-use gpme_gen::emit::Program;
 use gpme_gen::expr::{eval, Arena, Func, Id, SymKind};
 use gpme_gen::num::Num;
+use gpme_gen::schedule::Program;
 use gpme_runtime::numeric::{Chain, Convention, Joint, NumericModel};
 use gpme_runtime::JointKind;
 use gpme_tests::{rel_diff, Rng};

@@ -12,7 +12,6 @@
 //! | emit | [`emit`], [`codegen`] | schedule, straight-line Rust, text, LaTeX, op counts |
 
 pub mod chain;
-pub mod codegen;
 pub mod diff;
 pub mod dynamics;
 pub mod emit;
@@ -20,6 +19,8 @@ pub mod expr;
 pub mod linalg;
 pub mod model;
 pub mod num;
+pub mod render;
+pub mod schedule;
 pub mod syntax;
 
 use proc_macro2::TokenStream;
@@ -35,7 +36,7 @@ pub fn expand(input: TokenStream) -> TokenStream {
     match parse(input) {
         Ok(model) => {
             let eq = dynamics::derive(&model);
-            codegen::generate(&model, &eq)
+            emit::generate(&model, &eq)
         }
         Err(e) => e.to_compile_error(),
     }

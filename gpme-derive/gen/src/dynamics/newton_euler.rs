@@ -1,0 +1,98 @@
+//! Newton-Euler over arena ids, in the joint frames of [`crate::chain`]: joint forces (h, g,
+//! inverse dynamics, mass-matrix columns) and the joint wrenches.
+
+use crate::chain::Chain;
+use crate::expr::{Arena, Id};
+use crate::linalg::{cross, mat_t_vec, mat_vec, v_add, v_scale, v_zero, Frame, V3};
+use crate::model::JointKind;
+
+/// Joint wrench: force and moment exerted on link `i` by link `i-1`, at the origin of joint
+/// frame `J_i`, in `J_i` axes (z is the joint axis).
+#[derive(Debug, Clone, Copy)]
+pub struct WrenchExpr {
+    pub force: V3,
+    pub moment: V3,
+}
+
+/// Newton-Euler in joint frames. `qd`/`qdd` may be zero nodes; `g` is the gravity vector.
+pub(super) fn newton_euler(
+    a: &mut Arena,
+    chain: &Chain,
+    frames: &[Frame],
+    qd: &[Id],
+    qdd: &[Id],
+    g: V3,
+) -> (Vec<Id>, Vec<WrenchExpr>) {
+    let n = chain.links.len();
+    let z = a.zero();
+    let mut w = v_zero(a);
+    let mut wd = v_zero(a);
+    let mut acc = [a.neg(g[0]), a.neg(g[1]), a.neg(g[2])];
+    let mut big_f = Vec::new();
+    let mut big_n = Vec::new();
+    for (i, l) in chain.links.iter().enumerate() {
+        let x = &frames[i];
+        let (dq, ddq) = (qd[l.coord], qdd[l.coord]);
+        let w_loc = mat_t_vec(a, &x.r, w);
+        let t1 = cross(a, wd, x.p);
+        let wp = cross(a, w, x.p);
+        let t2 = cross(a, w, wp);
+        let s = v_add(a, t1, t2);
+        let s = v_add(a, s, acc);
+        let mut a_i = mat_t_vec(a, &x.r, s);
+        let wd_loc = mat_t_vec(a, &x.r, wd);
+        match l.kind {
+            JointKind::Revolute => {
+                w = [w_loc[0], w_loc[1], a.add2(w_loc[2], dq)];
+                let c = cross(a, w_loc, [z, z, dq]);
+                wd = [a.add2(wd_loc[0], c[0]), a.add2(wd_loc[1], c[1]), a.add(&[wd_loc[2], c[2], ddq])];
+            }
+            JointKind::Prismatic => {
+                w = w_loc;
+                wd = wd_loc;
+                let two = a.int(2);
+                let dq2 = a.mul2(two, dq);
+                let cor = cross(a, w, [z, z, dq2]);
+                a_i = v_add(a, a_i, cor);
+                a_i[2] = a.add2(a_i[2], ddq);
+            }
+        }
+        acc = a_i;
+        let t1 = cross(a, wd, l.com);
+        let wc = cross(a, w, l.com);
+        let t2 = cross(a, w, wc);
+        let ac = v_add(a, acc, t1);
+        let ac = v_add(a, ac, t2);
+        big_f.push(v_scale(a, l.mass, ac));
+        let iw = mat_vec(a, &l.inertia, w);
+        let iwd = mat_vec(a, &l.inertia, wd);
+        let gyro = cross(a, w, iw);
+        big_n.push(v_add(a, iwd, gyro));
+    }
+    let mut f = v_zero(a);
+    let mut nm = v_zero(a);
+    let mut tau = vec![z; n];
+    let mut wrenches = vec![WrenchExpr { force: f, moment: nm }; n];
+    for i in (0..n).rev() {
+        let l = &chain.links[i];
+        let (fc, nc) = if i + 1 < n {
+            let x = &frames[i + 1];
+            let rf = mat_vec(a, &x.r, f);
+            let rn = mat_vec(a, &x.r, nm);
+            let pf = cross(a, x.p, rf);
+            (rf, v_add(a, rn, pf))
+        } else {
+            (v_zero(a), v_zero(a))
+        };
+        f = v_add(a, fc, big_f[i]);
+        let cf = cross(a, l.com, big_f[i]);
+        let s = v_add(a, big_n[i], nc);
+        nm = v_add(a, s, cf);
+        tau[l.coord] = match l.kind {
+            JointKind::Revolute => nm[2],
+            JointKind::Prismatic => f[2],
+        };
+        wrenches[i] = WrenchExpr { force: f, moment: nm };
+    }
+    (tau, wrenches)
+}

@@ -1,0 +1,96 @@
+//! A scheduled program as Rust statements: one `let` per statement, operands as literals,
+//! symbols or earlier statement variables.
+
+use crate::expr::{Arena, Id, Node, SymKind};
+use crate::schedule::{Op, Program};
+use proc_macro2::{Literal, TokenStream};
+use quote::{format_ident, quote};
+
+impl Program {
+    /// Rust statements (`let`s) computing every scheduled node; `sym` renders a symbol.
+    pub fn rust_lets(&self, a: &Arena, sym: &dyn Fn(&SymKind) -> TokenStream) -> TokenStream {
+        let mut out = TokenStream::new();
+        for (k, (_, op)) in self.stmts.iter().enumerate() {
+            let stmt = match op {
+                Op::SinCos(x) => {
+                    let (s, c) = (format_ident!("s{}", k), format_ident!("c{}", k));
+                    let x = self.rust_operand(a, *x, sym);
+                    quote! { let (#s, #c) = ::gpme::runtime::math::sin_cos(#x); }
+                }
+                op => {
+                    let v = format_ident!("x{}", k);
+                    let e = self.rust_op(a, op, sym);
+                    quote! { let #v: f64 = #e; }
+                }
+            };
+            out.extend(stmt);
+        }
+        out
+    }
+
+    /// The Rust expression of an output or operand: a literal, a symbol or a statement variable.
+    pub fn rust_operand(&self, a: &Arena, id: Id, sym: &dyn Fn(&SymKind) -> TokenStream) -> TokenStream {
+        match a.node(id) {
+            Node::Num(n) => {
+                let lit = Literal::f64_suffixed(n.to_f64());
+                quote! { #lit }
+            }
+            Node::Sym(s) => sym(&a.sym_info(*s).1),
+            _ => {
+                let v = format_ident!("{}", self.var_name(id));
+                quote! { #v }
+            }
+        }
+    }
+
+    fn rust_op(&self, a: &Arena, op: &Op, sym: &dyn Fn(&SymKind) -> TokenStream) -> TokenStream {
+        let opd = |id: Id| self.rust_operand(a, id, sym);
+        let product = |fs: &[(Id, i32)]| -> Vec<TokenStream> {
+            fs.iter().flat_map(|&(id, k)| std::iter::repeat_n(opd(id), k as usize)).collect()
+        };
+        let chain = |fs: &[TokenStream]| match fs.split_first() {
+            None => quote! { 1.0f64 },
+            Some((first, rest)) => quote! { #first #(* #rest)* },
+        };
+        match op {
+            Op::Sum(ts) => {
+                let mut e = TokenStream::new();
+                for (i, (neg, t)) in ts.iter().enumerate() {
+                    let x = opd(*t);
+                    e.extend(match (i, neg) {
+                        (0, false) => quote! { #x },
+                        (0, true) => quote! { -#x },
+                        (_, false) => quote! { + #x },
+                        (_, true) => quote! { - #x },
+                    });
+                }
+                e
+            }
+            Op::Prod { negative, coef, num, den } => {
+                let mut fs = product(num);
+                if let Some(c) = coef {
+                    let lit = Literal::f64_suffixed(c.to_f64());
+                    fs.insert(0, quote! { #lit });
+                }
+                let numer = chain(&fs);
+                let e = if den.is_empty() {
+                    numer
+                } else {
+                    let d = chain(&product(den));
+                    quote! { #numer / (#d) }
+                };
+                if *negative {
+                    quote! { -(#e) }
+                } else {
+                    e
+                }
+            }
+            Op::Call(f, x) => {
+                let x = opd(*x);
+                let name = format_ident!("{}", f.name());
+                quote! { ::gpme::runtime::math::#name(#x) }
+            }
+            Op::SinCos(_) => unreachable!("handled by rust_lets"),
+        }
+    }
+}

@@ -1,0 +1,285 @@
+//! Schedule: the reachable nodes of a set of outputs, in id order, one statement each, and
+//! their operation counts.
+//!
+//! Hash-consing already shared every repeated subexpression, so common-subexpression elimination
+//! is the schedule itself: a node reachable from several outputs is computed once. The same
+//! straight-line program is rendered as Rust tokens ([`crate::emit`]) and as text and LaTeX
+//! ([`crate::render`]), and its operations are counted from the same statements.
+
+use crate::expr::{reachable, Arena, Func, Id, Node};
+use crate::num::Num;
+use std::collections::HashMap;
+
+/// Operation counts of a straight-line program. Negation is free (it folds into the add that
+/// uses it), `sin_cos` of one argument counts as two calls.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Ops {
+    pub adds: usize,
+    pub muls: usize,
+    pub divs: usize,
+    pub calls: usize,
+}
+
+impl Ops {
+    pub fn total(&self) -> usize {
+        self.adds + self.muls + self.divs + self.calls
+    }
+}
+
+impl std::ops::Add for Ops {
+    type Output = Ops;
+    fn add(self, o: Ops) -> Ops {
+        Ops {
+            adds: self.adds + o.adds,
+            muls: self.muls + o.muls,
+            divs: self.divs + o.divs,
+            calls: self.calls + o.calls,
+        }
+    }
+}
+
+/// How a scheduled node is computed, with operands that are leaves or earlier statements.
+#[derive(Clone, Debug)]
+pub(crate) enum Op {
+    /// Terms with a sign each (`-x` for a term `-1 * x`).
+    Sum(Vec<(bool, Id)>),
+    /// `sign * coef * num / den`, each factor with its positive exponent.
+    Prod {
+        negative: bool,
+        coef: Option<Num>,
+        num: Vec<(Id, i32)>,
+        den: Vec<(Id, i32)>,
+    },
+    Call(Func, Id),
+    /// `sin` and `cos` of one argument: the statement computes both.
+    SinCos(Id),
+}
+
+/// The straight-line program for a set of outputs.
+#[derive(Debug)]
+pub struct Program {
+    pub(crate) stmts: Vec<(Id, Op)>,
+    /// Statement number of a scheduled node (a `Cos` paired into a `SinCos` maps to the pair).
+    slot: HashMap<Id, usize>,
+    /// Nodes that are the cosine half of a `SinCos` statement.
+    cos_half: HashMap<Id, usize>,
+    pub roots: Vec<Id>,
+}
+
+fn sum_term(a: &Arena, t: Id) -> (bool, Id) {
+    if let Node::Mul(fs) = a.node(t) {
+        if fs.len() == 2 && a.as_num(fs[0]) == Some(Num::MINUS_ONE) {
+            return (true, fs[1]);
+        }
+    }
+    (false, t)
+}
+
+fn prod_parts(a: &Arena, fs: &[Id]) -> Op {
+    let mut coef = None;
+    let mut negative = false;
+    let mut num = Vec::new();
+    for &f in fs {
+        match a.node(f) {
+            Node::Num(n) => {
+                negative = n.is_negative();
+                let m = if negative { n.neg() } else { *n };
+                coef = (!m.is_one()).then_some(m);
+            }
+            // A reciprocal is its own statement, so each distinct one costs one division.
+            Node::Pow(b, k) if (1..=4).contains(k) => num.push((*b, *k)),
+            _ => num.push((f, 1)),
+        }
+    }
+    Op::Prod { negative, coef, num, den: vec![] }
+}
+
+/// The computation of node `id`, or `None` for a leaf (emitted inline).
+fn op_of(a: &Arena, id: Id) -> Option<Op> {
+    Some(match a.node(id) {
+        Node::Num(_) | Node::Sym(_) => return None,
+        Node::Add(ts) => Op::Sum(ts.iter().map(|&t| sum_term(a, t)).collect()),
+        Node::Mul(fs) => prod_parts(a, fs),
+        Node::Pow(b, k) if *k < 0 => Op::Prod { negative: false, coef: None, num: vec![], den: vec![(*b, -k)] },
+        Node::Pow(b, k) => Op::Prod { negative: false, coef: None, num: vec![(*b, *k)], den: vec![] },
+        Node::Call(f, x) => Op::Call(*f, *x),
+    })
+}
+
+fn operands(op: &Op) -> Vec<Id> {
+    match op {
+        Op::Sum(ts) => ts.iter().map(|t| t.1).collect(),
+        Op::Prod { num, den, .. } => num.iter().chain(den).map(|f| f.0).collect(),
+        Op::Call(_, x) | Op::SinCos(x) => vec![*x],
+    }
+}
+
+impl Program {
+    /// Schedules every node the `roots` need, children before parents.
+    pub fn new(a: &Arena, roots: &[Id]) -> Program {
+        // Reachability through the emitted operands (a product reads the base of `x^-1`
+        // directly), so nodes that emission folds away are not computed.
+        let mut live = vec![false; reachable(a, roots).len()];
+        for r in roots {
+            live[r.index()] = true;
+        }
+        let mut ops: HashMap<Id, Op> = HashMap::new();
+        for i in (0..live.len()).rev() {
+            if !live[i] {
+                continue;
+            }
+            let id = Id::from_index(i);
+            if let Some(op) = op_of(a, id) {
+                for c in operands(&op) {
+                    live[c.index()] = true;
+                }
+                ops.insert(id, op);
+            }
+        }
+        let mut stmts = Vec::new();
+        let mut slot = HashMap::new();
+        let mut cos_half = HashMap::new();
+        for i in 0..live.len() {
+            let id = Id::from_index(i);
+            let Some(op) = ops.remove(&id) else { continue };
+            if slot.contains_key(&id) {
+                continue;
+            }
+            let op = match op {
+                Op::Call(f @ (Func::Sin | Func::Cos), x) => {
+                    let other = if f == Func::Sin { Func::Cos } else { Func::Sin };
+                    let partner = (0..live.len())
+                        .map(Id::from_index)
+                        .find(|&j| live[j.index()] && matches!(a.node(j), Node::Call(g, y) if *g == other && *y == x));
+                    match partner {
+                        Some(p) => {
+                            let cos = if f == Func::Cos { id } else { p };
+                            cos_half.insert(cos, stmts.len());
+                            slot.insert(p, stmts.len());
+                            ops.remove(&p);
+                            Op::SinCos(x)
+                        }
+                        None => Op::Call(f, x),
+                    }
+                }
+                op => op,
+            };
+            slot.insert(id, stmts.len());
+            stmts.push((id, op));
+        }
+        Program { stmts, slot, cos_half, roots: roots.to_vec() }
+    }
+
+    /// Counts the operations of the program.
+    pub fn ops(&self) -> Ops {
+        let mut o = Ops::default();
+        for (_, op) in &self.stmts {
+            match op {
+                Op::Sum(ts) => o.adds += ts.len() - 1,
+                Op::Prod { coef, num, den, .. } => {
+                    let pw = |fs: &Vec<(Id, i32)>| fs.iter().map(|f| f.1 as usize).sum::<usize>();
+                    let factors = pw(num) + usize::from(coef.is_some());
+                    o.muls += factors.saturating_sub(1) + pw(den).saturating_sub(1);
+                    o.divs += usize::from(!den.is_empty());
+                }
+                Op::Call(..) => o.calls += 1,
+                Op::SinCos(_) => o.calls += 2,
+            }
+        }
+        o
+    }
+
+    /// Runs the program by interpretation: the values the emitted code computes for the roots,
+    /// statement by statement (used to check that scheduling preserves values).
+    pub fn eval(&self, a: &Arena, binding: &dyn crate::expr::Binding) -> Result<Vec<f64>, String> {
+        let mut vals: Vec<(f64, f64)> = Vec::with_capacity(self.stmts.len());
+        let operand = |vals: &Vec<(f64, f64)>, id: Id| -> Result<f64, String> {
+            match a.node(id) {
+                Node::Num(n) => Ok(n.to_f64()),
+                Node::Sym(s) => {
+                    let (name, kind) = a.sym_info(*s);
+                    binding.value(name, kind).ok_or_else(|| format!("no value for `{name}`"))
+                }
+                _ => {
+                    let k = self.slot[&id];
+                    Ok(if self.cos_half.get(&id) == Some(&k) { vals[k].1 } else { vals[k].0 })
+                }
+            }
+        };
+        for (_, op) in &self.stmts {
+            let v = match op {
+                Op::Sum(ts) => {
+                    let mut acc = 0.0;
+                    for (neg, t) in ts {
+                        let x = operand(&vals, *t)?;
+                        acc += if *neg { -x } else { x };
+                    }
+                    (acc, 0.0)
+                }
+                Op::Prod { negative, coef, num, den } => {
+                    let mut p = coef.map_or(1.0, Num::to_f64);
+                    for (f, k) in num {
+                        p *= operand(&vals, *f)?.powi(*k);
+                    }
+                    let mut d = 1.0;
+                    for (f, k) in den {
+                        d *= operand(&vals, *f)?.powi(*k);
+                    }
+                    (if *negative { -p / d } else { p / d }, 0.0)
+                }
+                Op::Call(f, x) => (f.apply(operand(&vals, *x)?), 0.0),
+                Op::SinCos(x) => {
+                    let x = operand(&vals, *x)?;
+                    (x.sin(), x.cos())
+                }
+            };
+            vals.push(v);
+        }
+        self.roots.iter().map(|&r| operand(&vals, r)).collect()
+    }
+
+    /// The number of statements.
+    pub fn len(&self) -> usize {
+        self.stmts.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.stmts.is_empty()
+    }
+
+    pub(crate) fn var_name(&self, id: Id) -> String {
+        let k = self.slot[&id];
+        if self.cos_half.get(&id) == Some(&k) {
+            format!("c{k}")
+        } else if matches!(self.stmts[k].1, Op::SinCos(_)) {
+            format!("s{k}")
+        } else {
+            format!("x{k}")
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::expr::SymKind;
+
+    #[test]
+    fn shared_nodes_are_computed_once() {
+        let mut a = Arena::new();
+        let q = a.sym("q0", SymKind::Coord(0));
+        let s = a.sin(q);
+        let c = a.cos(q);
+        let sc = a.mul(&[s, c]);
+        let two = a.int(2);
+        let r1 = a.add(&[sc, two]);
+        let r2 = a.mul(&[sc, s]);
+        let p = Program::new(&a, &[r1, r2]);
+        // sin_cos, s*c, s*c + 2, s^2*c
+        assert_eq!(p.len(), 4);
+        let o = p.ops();
+        assert_eq!(o.calls, 2);
+        assert_eq!(o.adds, 1);
+        assert_eq!(o.muls, 1 + 2);
+    }
+}
