@@ -11,84 +11,68 @@
 //! modified rows give `pre_i = Rx(alpha) Tx(a) Rz(theta0) Tz(d0)`, `post_i = I`. Constants are
 //! folded exactly (90 degrees gives sines and cosines of exactly 0 and 1).
 
-use crate::expr::{Arena, Func, Id, SymKind};
+use crate::expr::{Arena, Id, SymKind};
 use crate::linalg::{mat_mul, mat_vec, transpose, v_add, Frame, M3, V3};
-use crate::model::{Convention, JointKind, Model};
+use crate::model::{BinOp, Convention, CoordId, Expr, JointKind, LinkId, Model};
 use crate::num::Num;
-use crate::syntax::{BinOp, Ex, Unit};
-use std::collections::HashMap;
 
 /// Symbols of the model, created once so that their printed names are the declared ones.
+/// `q`, `qd` and `qdd` are indexed by [`crate::model::CoordId`], `params` by
+/// [`crate::model::ParamId`].
 #[derive(Debug, Clone)]
 pub struct Symbols {
     pub q: Vec<Id>,
     pub qd: Vec<Id>,
     pub qdd: Vec<Id>,
-    pub params: HashMap<String, Id>,
+    pub params: Vec<Id>,
 }
 
 impl Symbols {
     pub fn new(a: &mut Arena, model: &Model) -> Symbols {
-        let mut s = Symbols { q: vec![], qd: vec![], qdd: vec![], params: HashMap::new() };
+        let mut s = Symbols { q: vec![], qd: vec![], qdd: vec![], params: vec![] };
         for (i, c) in model.coords.iter().enumerate() {
+            let c = &c.name;
             s.q.push(a.sym(&c.to_string(), SymKind::Coord(i)));
             s.qd.push(a.sym(&format!("{c}_dot"), SymKind::Vel(i)));
             s.qdd.push(a.sym(&format!("{c}_ddot"), SymKind::Acc(i)));
         }
-        for p in &model.params {
-            let name = p.name.to_string();
-            let id = a.sym(&name, SymKind::Param(name.clone()));
-            s.params.insert(name, id);
+        for (i, p) in model.params.iter().enumerate() {
+            s.params.push(a.sym(&p.name.to_string(), SymKind::Param(i)));
         }
         s
     }
 }
 
-/// How names in an expression resolve while lowering.
+/// How ids in an expression lower.
 #[derive(Debug)]
 pub struct Env<'a> {
     pub syms: &'a Symbols,
-    pub coords: &'a [String],
-    /// World coordinates of each named point (constraints only).
-    pub points: &'a HashMap<String, V3>,
+    /// Each point's coordinates (indexed by [`crate::model::PointId`]): stand-ins or world
+    /// coordinates while constraints are lowered, empty for link data.
+    pub points: &'a [V3],
 }
 
 /// Lowers a validated expression into the arena. Angles in degrees become radians.
-pub fn lower(a: &mut Arena, env: &Env, e: &Ex) -> Id {
+pub fn lower(a: &mut Arena, env: &Env, e: &Expr) -> Id {
     match e {
-        Ex::Num(n, _) => a.num(*n),
-        Ex::Name(id) => {
-            let s = id.to_string();
-            if s == "pi" {
-                return a.float(std::f64::consts::PI);
-            }
-            if s == "t" {
-                return a.sym("t", SymKind::Time);
-            }
-            if let Some(&p) = env.syms.params.get(&s) {
-                return p;
-            }
-            let i = env.coords.iter().position(|c| *c == s).expect("validated name");
-            env.syms.q[i]
+        Expr::Num(n, _) => a.num(*n),
+        Expr::Pi(_) => a.float(std::f64::consts::PI),
+        Expr::Time(_) => a.sym("t", SymKind::Time),
+        Expr::Param(p, _) => env.syms.params.get(p.index()).copied().unwrap_or_else(|| a.zero()),
+        Expr::Coord(c, _) => env.syms.q.get(c.index()).copied().unwrap_or_else(|| a.zero()),
+        Expr::PointCoord(p, axis, _) => match env.points.get(p.index()) {
+            Some(v) => v[axis.index()],
+            None => a.zero(),
+        },
+        Expr::Call(f, x, _) => {
+            let x = lower(a, env, x);
+            a.call(*f, x)
         }
-        Ex::Field(p, f) => {
-            let v = env.points[&p.to_string()];
-            v[match f.to_string().as_str() {
-                "x" => 0,
-                "y" => 1,
-                _ => 2,
-            }]
-        }
-        Ex::Call(f, args) => {
-            let func = Func::ALL.iter().find(|(n, _)| *f == n).expect("validated function").1;
-            let x = lower(a, env, &args[0]);
-            a.call(func, x)
-        }
-        Ex::Neg(x, _) => {
+        Expr::Neg(x, _) => {
             let x = lower(a, env, x);
             a.neg(x)
         }
-        Ex::Bin(l, op, r) => {
+        Expr::Bin(l, op, r, _) => {
             let (l, r) = (lower(a, env, l), lower(a, env, r));
             match op {
                 BinOp::Add => a.add2(l, r),
@@ -97,12 +81,11 @@ pub fn lower(a: &mut Arena, env: &Env, e: &Ex) -> Id {
                 BinOp::Div => a.div(l, r),
             }
         }
-        Ex::Pow(x, k, _) => {
+        Expr::Pow(x, k, _) => {
             let x = lower(a, env, x);
             a.pow(x, *k)
         }
-        Ex::Angle(x, Unit::Rad, _) => lower(a, env, x),
-        Ex::Angle(x, Unit::Deg, _) => {
+        Expr::Deg(x, _) => {
             let x = lower(a, env, x);
             let k = a.float(std::f64::consts::PI / 180.0);
             a.mul2(x, k)
@@ -111,12 +94,12 @@ pub fn lower(a: &mut Arena, env: &Env, e: &Ex) -> Id {
 }
 
 /// Sine and cosine of a constant angle; exact for multiples of 90 degrees.
-pub fn angle_sin_cos(a: &mut Arena, env: &Env, e: &Ex) -> (Id, Id) {
+pub fn angle_sin_cos(a: &mut Arena, env: &Env, e: &Expr) -> (Id, Id) {
     let (inner, negate) = match e {
-        Ex::Neg(x, _) => (&**x, true),
+        Expr::Neg(x, _) => (&**x, true),
         x => (x, false),
     };
-    if let Ex::Angle(x, Unit::Deg, _) = inner {
+    if let Expr::Deg(x, _) = inner {
         let deg = lower(a, env, x);
         if let Some(Num::Rat(n, 1)) = a.as_num(deg) {
             let n = if negate { -n } else { n };
@@ -139,7 +122,7 @@ pub fn angle_sin_cos(a: &mut Arena, env: &Env, e: &Ex) -> (Id, Id) {
 #[derive(Debug, Clone)]
 pub struct ChainLink {
     pub kind: JointKind,
-    pub coord: usize,
+    pub coord: CoordId,
     /// Constant transform from `J_{i-1}` (or the base) to `J_i` at `q_i = 0`.
     pub pre: Frame,
     /// Constant transform from `J_i` to the D-H link frame `B_i`.
@@ -166,15 +149,13 @@ fn rx_tx(a: &mut Arena, sa: Id, ca: Id, len: Id) -> Frame {
 
 /// Lowers the D-H rows of a validated model.
 pub fn build(a: &mut Arena, model: &Model, syms: &Symbols) -> Chain {
-    let coords: Vec<String> = model.coords.iter().map(|c| c.to_string()).collect();
-    let no_points = HashMap::new();
-    let env = Env { syms, coords: &coords, points: &no_points };
+    let env = Env { syms, points: &[] };
     let mut links = Vec::new();
     let mut prev_post = Frame::identity(a);
     for l in &model.links {
         let (sa, ca) = angle_sin_cos(a, &env, &l.alpha);
         let len = lower(a, &env, &l.a);
-        let offset = l.offset.clone().unwrap_or(Ex::Num(Num::ZERO, proc_macro2::Span::call_site()));
+        let offset = l.offset.clone().unwrap_or_else(Expr::zero);
         let (theta0, d0) = match l.kind {
             JointKind::Revolute => (angle_sin_cos(a, &env, &offset), lower(a, &env, &l.fixed)),
             JointKind::Prismatic => (angle_sin_cos(a, &env, &l.fixed), lower(a, &env, &offset)),
@@ -234,7 +215,7 @@ pub fn world_frames(a: &mut Arena, chain: &Chain, syms: &Symbols) -> Vec<Frame> 
     let mut w = Frame::identity(a);
     let mut out = Vec::new();
     for l in &chain.links {
-        let x = l.joint_transform(a, syms.q[l.coord]);
+        let x = l.joint_transform(a, syms.q[l.coord.index()]);
         w = w.then(a, &x);
         out.push(w);
     }
@@ -242,8 +223,9 @@ pub fn world_frames(a: &mut Arena, chain: &Chain, syms: &Symbols) -> Vec<Frame> 
 }
 
 /// A point given in link frame `B_l` coordinates, in world coordinates.
-pub fn point_world(a: &mut Arena, chain: &Chain, world: &[Frame], link: usize, r: V3) -> V3 {
-    let in_j = chain.links[link].post.apply(a, r);
-    let rw = mat_vec(a, &world[link].r, in_j);
-    v_add(a, rw, world[link].p)
+pub fn point_world(a: &mut Arena, chain: &Chain, world: &[Frame], link: LinkId, r: V3) -> V3 {
+    let (Some(l), Some(w)) = (chain.links.get(link.index()), world.get(link.index())) else { return r };
+    let in_j = l.post.apply(a, r);
+    let rw = mat_vec(a, &w.r, in_j);
+    v_add(a, rw, w.p)
 }

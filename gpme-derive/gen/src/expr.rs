@@ -31,8 +31,8 @@ pub enum SymKind {
     Vel(usize),
     /// Generalised acceleration `qdd[i]`.
     Acc(usize),
-    /// A model parameter, a field of the generated `Params`.
-    Param(String),
+    /// A model parameter, a field of the generated `Params` (its index in declaration order).
+    Param(usize),
     /// Time `t`.
     Time,
     /// A stand-in for a point coordinate while constraints are differentiated by the chain rule;

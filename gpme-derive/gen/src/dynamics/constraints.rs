@@ -27,8 +27,7 @@ pub(super) fn constraint_terms(
     points: &[PointExpr],
 ) -> ConstraintParts {
     let n = syms.q.len();
-    let coords: Vec<String> = model.coords.iter().map(|c| c.to_string()).collect();
-    let mut stand_in = HashMap::new();
+    let mut stand_in = Vec::new();
     let mut subst = HashMap::new();
     // Variables z with their rates zdot and, for point coordinates, the drift d (the part of
     // zddot that does not multiply qdd).
@@ -44,12 +43,12 @@ pub(super) fn constraint_terms(
             let v = a.add(&terms);
             vars.push((x, v, Some(points[k].drift[r])));
         }
-        stand_in.insert(p.name.to_string(), xs);
+        stand_in.push(xs);
     }
     for i in 0..n {
         vars.push((syms.q[i], syms.qd[i], None));
     }
-    let env = Env { syms, coords: &coords, points: &stand_in };
+    let env = Env { syms, points: &stand_in };
     let (mut phi, mut rows, mut phi_t, mut bias) = (vec![], vec![], vec![], vec![]);
     for c in &model.constraints {
         let l = chain::lower(a, &env, &c.lhs);

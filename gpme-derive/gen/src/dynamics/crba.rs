@@ -97,9 +97,9 @@ pub(super) fn crba(a: &mut Arena, chain: &Chain, frames: &[Frame]) -> Vec<Vec<Id
                 (cross(a, ic.h, [z, z, one]), [z, z, ic.m])
             }
         };
-        let ci = chain.links[i].coord;
+        let ci = chain.links[i].coord.index();
         for j in (0..=i).rev() {
-            let cj = chain.links[j].coord;
+            let cj = chain.links[j].coord.index();
             let v = match chain.links[j].kind {
                 JointKind::Revolute => nf[2],
                 JointKind::Prismatic => ff[2],

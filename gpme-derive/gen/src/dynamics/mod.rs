@@ -79,7 +79,7 @@ struct Kin {
 
 /// Joint-frame transforms for the symbolic coordinates.
 fn joint_frames(a: &mut Arena, chain: &Chain, syms: &Symbols) -> Vec<Frame> {
-    chain.links.iter().map(|l| l.joint_transform(a, syms.q[l.coord])).collect()
+    chain.links.iter().map(|l| l.joint_transform(a, syms.q[l.coord.index()])).collect()
 }
 
 fn kinematics(a: &mut Arena, chain: &Chain, frames: &[Frame], qd: &[Id]) -> Kin {
@@ -93,7 +93,7 @@ fn kinematics(a: &mut Arena, chain: &Chain, frames: &[Frame], qd: &[Id]) -> Kin 
         let vv = v_add(a, v, wp);
         v = mat_t_vec(a, &x.r, vv);
         w = mat_t_vec(a, &x.r, w);
-        let dq = qd[l.coord];
+        let dq = qd[l.coord.index()];
         match l.kind {
             JointKind::Revolute => w[2] = a.add2(w[2], dq),
             JointKind::Prismatic => v[2] = a.add2(v[2], dq),
@@ -187,8 +187,7 @@ pub fn derive(model: &Model) -> Equations {
 
     let mut points = Vec::new();
     for p in &model.points {
-        let coords: Vec<String> = model.coords.iter().map(|c| c.to_string()).collect();
-        let env = Env { syms: &syms, coords: &coords, points: &HashMap::new() };
+        let env = Env { syms: &syms, points: &[] };
         let r: V3 = [
             chain::lower(&mut a, &env, &p.position[0]),
             chain::lower(&mut a, &env, &p.position[1]),

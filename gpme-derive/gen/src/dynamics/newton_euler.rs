@@ -32,7 +32,7 @@ pub(super) fn newton_euler(
     let mut big_n = Vec::new();
     for (i, l) in chain.links.iter().enumerate() {
         let x = &frames[i];
-        let (dq, ddq) = (qd[l.coord], qdd[l.coord]);
+        let (dq, ddq) = (qd[l.coord.index()], qdd[l.coord.index()]);
         let w_loc = mat_t_vec(a, &x.r, w);
         let t1 = cross(a, wd, x.p);
         let wp = cross(a, w, x.p);
@@ -88,7 +88,7 @@ pub(super) fn newton_euler(
         let cf = cross(a, l.com, big_f[i]);
         let s = v_add(a, big_n[i], nc);
         nm = v_add(a, s, cf);
-        tau[l.coord] = match l.kind {
+        tau[l.coord.index()] = match l.kind {
             JointKind::Revolute => nm[2],
             JointKind::Prismatic => f[2],
         };

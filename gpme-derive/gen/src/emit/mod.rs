@@ -15,24 +15,29 @@ use quote::{format_ident, quote};
 mod outputs;
 mod stmts;
 
-fn sym_tokens(kind: &SymKind) -> TokenStream {
+fn sym_tokens(model: &Model, kind: &SymKind) -> TokenStream {
     match kind {
         SymKind::Coord(i) => quote! { q[#i] },
         SymKind::Vel(i) => quote! { qd[#i] },
         SymKind::Acc(i) => quote! { qdd[#i] },
-        SymKind::Param(name) => {
-            let f = format_ident!("{}", name);
-            quote! { p.#f }
-        }
+        SymKind::Param(i) => match model.params.get(*i) {
+            Some(p) => {
+                let f = &p.name;
+                quote! { p.#f }
+            }
+            None => quote! { 0.0f64 },
+        },
         SymKind::Time => quote! { t },
-        SymKind::Placeholder(_) => unreachable!("placeholders are substituted before emission"),
+        // Placeholders are substituted before emission; nothing reaches here.
+        SymKind::Placeholder(_) => quote! { 0.0f64 },
     }
 }
 
 /// The body of a function: `let`s, then assignments to the outputs.
-fn body(eq: &Equations, f: &Function) -> (TokenStream, Ops, String, String) {
+fn body(model: &Model, eq: &Equations, f: &Function) -> (TokenStream, Ops, String, String) {
     let roots: Vec<Id> = f.outputs.iter().map(|o| o.2).collect();
     let prog = Program::new(&eq.arena, &roots);
+    let sym_tokens = |k: &SymKind| sym_tokens(model, k);
     let lets = prog.rust_lets(&eq.arena, &sym_tokens);
     let assigns = f.outputs.iter().map(|(place, _, id)| {
         let v = prog.rust_operand(&eq.arena, *id, &sym_tokens);
@@ -58,7 +63,7 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
     let mut text = String::new();
     let mut latex = String::new();
     for f in functions(eq, model) {
-        let (b, ops, t, l) = body(eq, &f);
+        let (b, ops, t, l) = body(model, eq, &f);
         let ident = format_ident!("{}", f.name);
         let (adds, muls, divs, calls) = (ops.adds, ops.muls, ops.divs, ops.calls);
         let fname = f.name.as_str();
@@ -115,19 +120,19 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
     let pnames: Vec<_> = params.iter().map(|p| &p.name).collect();
     let pdefaults: Vec<Literal> = params.iter().map(|p| Literal::f64_suffixed(p.default)).collect();
     let pstrs: Vec<String> = params.iter().map(|p| p.name.to_string()).collect();
-    let coords: Vec<String> = model.coords.iter().map(|c| c.to_string()).collect();
+    let coords: Vec<String> = model.coords.iter().map(|c| c.name.to_string()).collect();
     let joints = model.links.iter().map(|l| match l.kind {
         JointKind::Revolute => quote! { ::gpme::runtime::JointKind::Revolute },
         JointKind::Prismatic => quote! { ::gpme::runtime::JointKind::Prismatic },
     });
     let point_names: Vec<String> = model.points.iter().map(|p| p.name.to_string()).collect();
-    let point_links: Vec<usize> = model.points.iter().map(|p| p.link).collect();
+    let point_links: Vec<usize> = model.points.iter().map(|p| p.link.index()).collect();
     let point_fns: Vec<_> = model.points.iter().map(|p| format_ident!("point_{}", p.name)).collect();
     let point_idx: Vec<usize> = (0..model.points.len()).collect();
     let cnames: Vec<String> = model.constraints.iter().map(|c| c.name.to_string()).collect();
-    let indep = &model.independent;
-    let dep = &model.dependent;
-    let tip_point = tip_point(model);
+    let indep: Vec<usize> = model.independent.iter().map(|c| c.index()).collect();
+    let dep: Vec<usize> = model.dependent.iter().map(|c| c.index()).collect();
+    let tip_point = model.tip.map(|k| k.index());
     let tip_info = match tip_point {
         Some(k) => quote! { Some(#k) },
         None => quote! { None },
@@ -147,7 +152,7 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
         MassAlgorithm::CompositeRigidBody => "composite rigid body",
         MassAlgorithm::NewtonEulerColumns => "Newton-Euler columns",
     };
-    let last_origin = last_frame_origin(eq);
+    let last_origin = last_frame_origin(model, eq);
     let params_doc =
         format!("Parameters of `{name_str}` (defaults as declared); all other constants are folded into the code.");
 
@@ -237,24 +242,8 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
     }
 }
 
-/// The point the constraints refer to: the tip of a programmed motion.
-fn tip_point(model: &Model) -> Option<usize> {
-    fn first_point(e: &crate::syntax::Ex) -> Option<String> {
-        use crate::syntax::Ex;
-        match e {
-            Ex::Field(p, _) => Some(p.to_string()),
-            Ex::Call(_, args) => args.iter().find_map(first_point),
-            Ex::Neg(x, _) | Ex::Pow(x, _, _) | Ex::Angle(x, _, _) => first_point(x),
-            Ex::Bin(l, _, r) => first_point(l).or_else(|| first_point(r)),
-            _ => None,
-        }
-    }
-    let name = model.constraints.iter().find_map(|c| first_point(&c.lhs).or_else(|| first_point(&c.rhs)))?;
-    model.points.iter().position(|p| p.name == name)
-}
-
 /// Kinematics of the origin of the last link frame, for models without a constrained point.
-fn last_frame_origin(eq: &Equations) -> TokenStream {
+fn last_frame_origin(model: &Model, eq: &Equations) -> TokenStream {
     // The origin is the translation of T^(n); its C and d were derived with the other points.
     let t = eq.transforms.last().expect("at least one link");
     let n = eq.n;
@@ -271,7 +260,7 @@ fn last_frame_origin(eq: &Equations) -> TokenStream {
     for r in 0..3 {
         outs.push((quote! { out.drift[#r] }, format!("o.d[{r}]"), jd.drift[r]));
     }
-    let (b, ..) = body(eq, &Function { name: "last_frame_origin".into(), outputs: outs });
+    let (b, ..) = body(model, eq, &Function { name: "last_frame_origin".into(), outputs: outs });
     quote! {
         /// Kinematics of the origin of the last link frame.
         #[allow(unused_variables, clippy::all)]
