@@ -11,10 +11,13 @@
 //! modified rows give `pre_i = Rx(alpha) Tx(a) Rz(theta0) Tz(d0)`, `post_i = I`. Constants are
 //! folded exactly (90 degrees gives sines and cosines of exactly 0 and 1).
 
-use crate::expr::{Arena, Id, SymKind};
+use crate::expr::{Arena, Func, Id, Node, SymKind};
 use crate::linalg::{mat_mul, mat_vec, transpose, v_add, Frame, M3, V3};
 use crate::model::{BinOp, Convention, CoordId, Expr, JointKind, LinkId, Model};
+use crate::model::{MAX_CONSTANT, MAX_EXPONENT};
 use crate::num::Num;
+use proc_macro2::Span;
+use std::cell::RefCell;
 
 /// Symbols of the model, created once so that their printed names are the declared ones.
 /// `q`, `qd` and `qdd` are indexed by [`crate::model::CoordId`], `params` by
@@ -43,6 +46,9 @@ impl Symbols {
     }
 }
 
+/// Something lowering refused to build, at the span of what was written, and what to write.
+pub type Problem = (Span, String);
+
 /// How ids in an expression lower.
 #[derive(Debug)]
 pub struct Env<'a> {
@@ -50,10 +56,81 @@ pub struct Env<'a> {
     /// Each point's coordinates (indexed by [`crate::model::PointId`]): stand-ins or world
     /// coordinates while constraints are lowered, empty for link data.
     pub points: &'a [V3],
+    /// What lowering refused: a division by zero, a constant that is not finite or too large.
+    /// The model stage lowers every expression once and reports these; for a validated model
+    /// the list stays empty, so later stages never see a division by zero.
+    pub problems: RefCell<Vec<Problem>>,
+}
+
+impl<'a> Env<'a> {
+    pub fn new(syms: &'a Symbols, points: &'a [V3]) -> Env<'a> {
+        Env { syms, points, problems: RefCell::new(Vec::new()) }
+    }
+
+    fn problem(&self, span: Span, msg: String) {
+        self.problems.borrow_mut().push((span, msg));
+    }
+}
+
+/// The numeric constants a node carries at its top: itself, a product's coefficient, a sum's
+/// constant term and its terms' coefficients.
+fn top_constants(a: &Arena, id: Id) -> Vec<f64> {
+    let coef = |t: Id| match a.node(t) {
+        Node::Num(n) => Some(n.to_f64()),
+        Node::Mul(fs) => fs.first().and_then(|&f| a.as_num(f)).map(Num::to_f64),
+        _ => None,
+    };
+    match a.node(id) {
+        Node::Add(ts) => ts.iter().filter_map(|&t| coef(t)).collect(),
+        _ => coef(id).into_iter().collect(),
+    }
+}
+
+/// The largest exponent among a node's top-level powers.
+fn top_exponent(a: &Arena, id: Id) -> i64 {
+    let exp = |t: Id| match a.node(t) {
+        Node::Pow(_, k) => i64::from(*k).abs(),
+        _ => 1,
+    };
+    match a.node(id) {
+        Node::Mul(fs) => fs.iter().map(|&f| exp(f)).max().unwrap_or(1),
+        _ => exp(id),
+    }
 }
 
 /// Lowers a validated expression into the arena. Angles in degrees become radians.
+///
+/// Every operation that could leave the finite numbers is guarded: instead of dividing by a
+/// zero, raising zero to a negative power or folding a constant beyond [`MAX_CONSTANT`], it
+/// records a [`Problem`] and builds something finite in its place.
 pub fn lower(a: &mut Arena, env: &Env, e: &Expr) -> Id {
+    let id = lower_unchecked(a, env, e);
+    let out_of_range = |v: &f64| !(v.abs() <= MAX_CONSTANT) || (*v != 0.0 && v.abs() < 1.0 / MAX_CONSTANT);
+    match top_constants(a, id).into_iter().find(out_of_range) {
+        Some(v) if v.abs() > 1.0 => {
+            env.problem(
+                e.span(),
+                format!(
+                    "this expression folds to a constant of about {v:.1e}, beyond {MAX_CONSTANT:e}: change units, or make one of its factors a parameter"
+                ),
+            );
+            a.one()
+        }
+        Some(v) => {
+            env.problem(
+                e.span(),
+                format!(
+                    "this expression folds to a constant of about {v:.1e}, below {:e} (its reciprocal would overflow): write 0 if it is zero, or change units",
+                    1.0 / MAX_CONSTANT
+                ),
+            );
+            a.one()
+        }
+        None => id,
+    }
+}
+
+fn lower_unchecked(a: &mut Arena, env: &Env, e: &Expr) -> Id {
     match e {
         Expr::Num(n, _) => a.num(*n),
         Expr::Pi(_) => a.float(std::f64::consts::PI),
@@ -64,8 +141,24 @@ pub fn lower(a: &mut Arena, env: &Env, e: &Expr) -> Id {
             Some(v) => v[axis.index()],
             None => a.zero(),
         },
-        Expr::Call(f, x, _) => {
+        Expr::Call(f, x, span) => {
             let x = lower(a, env, x);
+            if let Some(n) = a.as_num(x) {
+                let v = f.apply(n.to_f64());
+                if !(v.abs() <= MAX_CONSTANT) {
+                    let name = f.name();
+                    env.problem(*span, format!("`{name}({n})` is not a finite number of magnitude at most {MAX_CONSTANT:e}: give `{name}` an argument in its domain"));
+                    return a.one();
+                }
+                if n.is_zero() && matches!(f, Func::Sqrt) {
+                    env.problem(
+                        *span,
+                        "`sqrt` of an expression that is zero here has an infinite derivative: write `0` instead"
+                            .to_string(),
+                    );
+                    return a.zero();
+                }
+            }
             a.call(*f, x)
         }
         Expr::Neg(x, _) => {
@@ -73,17 +166,56 @@ pub fn lower(a: &mut Arena, env: &Env, e: &Expr) -> Id {
             a.neg(x)
         }
         Expr::Bin(l, op, r, _) => {
-            let (l, r) = (lower(a, env, l), lower(a, env, r));
+            let (lv, rv) = (lower(a, env, l), lower(a, env, r));
             match op {
-                BinOp::Add => a.add2(l, r),
-                BinOp::Sub => a.sub(l, r),
-                BinOp::Mul => a.mul2(l, r),
-                BinOp::Div => a.div(l, r),
+                BinOp::Add => a.add2(lv, rv),
+                BinOp::Sub => a.sub(lv, rv),
+                BinOp::Mul => a.mul2(lv, rv),
+                BinOp::Div => {
+                    if a.is_zero(rv) {
+                        env.problem(r.span(), "division by zero: this denominator is zero here; remove the division or change the denominator".to_string());
+                        return lv;
+                    }
+                    if top_constants(a, rv).iter().any(|c| !(1.0 / c.abs() <= MAX_CONSTANT)) {
+                        env.problem(r.span(), format!("dividing by this overflows: its constant factor is smaller than 1/{MAX_CONSTANT:e}; change units"));
+                        return lv;
+                    }
+                    a.div(lv, rv)
+                }
             }
         }
-        Expr::Pow(x, k, _) => {
-            let x = lower(a, env, x);
-            a.pow(x, *k)
+        Expr::Pow(x, k, span) => {
+            let xv = lower(a, env, x);
+            let k = *k;
+            if k < 0 && a.is_zero(xv) {
+                env.problem(
+                    x.span(),
+                    format!(
+                        "zero raised to the negative power {k} is a division by zero: change the base or the exponent"
+                    ),
+                );
+                return xv;
+            }
+            let log_limit = MAX_CONSTANT.ln();
+            let overflows =
+                top_constants(a, xv).iter().any(|c| *c != 0.0 && !(c.abs().ln() * f64::from(k) <= log_limit));
+            if overflows {
+                env.problem(
+                    *span,
+                    format!(
+                        "`^{k}` makes a constant beyond {MAX_CONSTANT:e}: change units, or make the base a parameter"
+                    ),
+                );
+                return xv;
+            }
+            if top_exponent(a, xv).saturating_mul(i64::from(k).abs()) > i64::from(MAX_EXPONENT) {
+                env.problem(
+                    *span,
+                    format!("nested powers multiply to an exponent beyond {MAX_EXPONENT}: write a smaller power"),
+                );
+                return xv;
+            }
+            a.pow(xv, k)
         }
         Expr::Deg(x, _) => {
             let x = lower(a, env, x);
@@ -149,7 +281,12 @@ fn rx_tx(a: &mut Arena, sa: Id, ca: Id, len: Id) -> Frame {
 
 /// Lowers the D-H rows of a validated model.
 pub fn build(a: &mut Arena, model: &Model, syms: &Symbols) -> Chain {
-    let env = Env { syms, points: &[] };
+    build_checked(a, model, syms).0
+}
+
+/// [`build`], and what lowering refused on the way (empty for a validated model).
+pub fn build_checked(a: &mut Arena, model: &Model, syms: &Symbols) -> (Chain, Vec<Problem>) {
+    let env = Env::new(syms, &[]);
     let mut links = Vec::new();
     let mut prev_post = Frame::identity(a);
     for l in &model.links {
@@ -188,7 +325,7 @@ pub fn build(a: &mut Arena, model: &Model, syms: &Symbols) -> Chain {
     }
     let gravity =
         [lower(a, &env, &model.gravity[0]), lower(a, &env, &model.gravity[1]), lower(a, &env, &model.gravity[2])];
-    Chain { links, gravity }
+    (Chain { links, gravity }, env.problems.into_inner())
 }
 
 impl ChainLink {

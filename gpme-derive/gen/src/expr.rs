@@ -353,7 +353,9 @@ impl Arena {
         match self.node(base).clone() {
             Node::Num(n) => match n.powi(k) {
                 Some(r) => self.num(r),
-                None => panic!("0 raised to a negative power"),
+                // The model stage rules this out (a spanned "division by zero"); kept unfolded
+                // so that the arena stays total.
+                None => self.intern(Node::Pow(base, k)),
             },
             Node::Pow(b, j) => self.pow(b, j * k),
             Node::Mul(fs) => {

@@ -28,19 +28,22 @@ pub enum BinOp {
 #[derive(Clone, Debug)]
 pub enum Ex {
     Num(Num, Span),
+    /// A literal that is not a finite `f64` (`1e400`), kept for the model stage to report.
+    BadNum(String, Span),
     Name(Ident),
     Field(Ident, Ident),
     Call(Ident, Vec<Ex>),
     Neg(Box<Ex>, Span),
     Bin(Box<Ex>, BinOp, Box<Ex>),
-    Pow(Box<Ex>, i32, Span),
+    /// `x^k`; `k` as written (saturated), so that the model stage can bound it.
+    Pow(Box<Ex>, i64, Span),
     Angle(Box<Ex>, Unit, Span),
 }
 
 impl Ex {
     pub fn span(&self) -> Span {
         match self {
-            Ex::Num(_, s) | Ex::Neg(_, s) | Ex::Pow(_, _, s) | Ex::Angle(_, _, s) => *s,
+            Ex::Num(_, s) | Ex::BadNum(_, s) | Ex::Neg(_, s) | Ex::Pow(_, _, s) | Ex::Angle(_, _, s) => *s,
             Ex::Name(i) | Ex::Field(i, _) | Ex::Call(i, _) => i.span(),
             Ex::Bin(l, _, _) => l.span(),
         }
@@ -62,28 +65,66 @@ fn parse_number(input: ParseStream) -> syn::Result<Ex> {
         if !lit.suffix().is_empty() {
             return Err(syn::Error::new(lit.span(), "write the number without a type suffix, e.g. `0.5`"));
         }
-        let n = Num::parse_decimal(lit.base10_digits())
-            .ok_or_else(|| syn::Error::new(lit.span(), "this number is not finite"))?;
-        Ok(Ex::Num(n, lit.span()))
+        Ok(number(lit.base10_digits(), lit.span()))
     } else {
         let lit: LitInt = input.parse()?;
         if !lit.suffix().is_empty() {
             return Err(syn::Error::new(lit.span(), "write the number without a type suffix, e.g. `2`"));
         }
-        let n = Num::parse_decimal(lit.base10_digits())
-            .ok_or_else(|| syn::Error::new(lit.span(), "this number is too large"))?;
-        Ok(Ex::Num(n, lit.span()))
+        Ok(number(lit.base10_digits(), lit.span()))
+    }
+}
+
+fn number(digits: &str, span: Span) -> Ex {
+    match Num::parse_decimal(digits) {
+        Some(n) => Ex::Num(n, span),
+        None => Ex::BadNum(digits.to_string(), span),
+    }
+}
+
+/// How deeply parentheses and unary minus may nest in one expression.
+pub const MAX_NESTING: usize = 64;
+
+thread_local! {
+    static DEPTH: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+/// One level of nesting while it is parsed; errors past [`MAX_NESTING`] instead of recursing on.
+struct Nested;
+
+impl Nested {
+    fn enter(span: Span) -> syn::Result<Nested> {
+        let d = DEPTH.with(|d| {
+            d.set(d.get() + 1);
+            d.get()
+        });
+        let guard = Nested;
+        if d > MAX_NESTING {
+            return Err(syn::Error::new(
+                span,
+                format!("expression nested deeper than {MAX_NESTING} levels: name a part of it with a parameter or simplify it"),
+            ));
+        }
+        Ok(guard)
+    }
+}
+
+impl Drop for Nested {
+    fn drop(&mut self) {
+        DEPTH.with(|d| d.set(d.get().saturating_sub(1)));
     }
 }
 
 fn parse_primary(input: ParseStream) -> syn::Result<Ex> {
     let mut e = if input.peek(Token![-]) {
         let m: Token![-] = input.parse()?;
+        let _level = Nested::enter(m.span)?;
         let inner = parse_power(input)?;
         return Ok(Ex::Neg(Box::new(inner), m.span));
     } else if input.peek(syn::token::Paren) {
         let content;
-        parenthesized!(content in input);
+        let paren = parenthesized!(content in input);
+        let _level = Nested::enter(paren.span.join())?;
         let e = parse_expr(&content)?;
         if !content.is_empty() {
             return Err(content.error("expected `)` after the expression"));
@@ -99,7 +140,8 @@ fn parse_primary(input: ParseStream) -> syn::Result<Ex> {
             Ex::Field(id, field)
         } else if input.peek(syn::token::Paren) {
             let content;
-            parenthesized!(content in input);
+            let paren = parenthesized!(content in input);
+            let _level = Nested::enter(paren.span.join())?;
             let args: Punctuated<Ex, Token![,]> = Punctuated::parse_terminated_with(&content, parse_expr)?;
             Ex::Call(id, args.into_iter().collect())
         } else {
@@ -136,7 +178,7 @@ fn parse_power(input: ParseStream) -> syn::Result<Ex> {
         let k: LitInt = input.parse().map_err(|_| {
             syn::Error::new(caret.span, "`^` takes an integer exponent, e.g. `x^2`; write `sqrt(x)` for a square root")
         })?;
-        let k: i32 = k.base10_parse()?;
+        let k: i64 = k.base10_parse::<u64>().map_or(i64::MAX, |k| i64::try_from(k).unwrap_or(i64::MAX));
         return Ok(Ex::Pow(Box::new(base), if negative { -k } else { k }, caret.span));
     }
     Ok(base)

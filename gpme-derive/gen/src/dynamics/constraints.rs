@@ -48,7 +48,7 @@ pub(super) fn constraint_terms(
     for i in 0..n {
         vars.push((syms.q[i], syms.qd[i], None));
     }
-    let env = Env { syms, points: &stand_in };
+    let env = Env::new(syms, &stand_in);
     let (mut phi, mut rows, mut phi_t, mut bias) = (vec![], vec![], vec![], vec![]);
     for c in &model.constraints {
         let l = chain::lower(a, &env, &c.lhs);

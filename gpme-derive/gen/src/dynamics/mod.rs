@@ -187,7 +187,7 @@ pub fn derive(model: &Model) -> Equations {
 
     let mut points = Vec::new();
     for p in &model.points {
-        let env = Env { syms: &syms, points: &[] };
+        let env = Env::new(&syms, &[]);
         let r: V3 = [
             chain::lower(&mut a, &env, &p.position[0]),
             chain::lower(&mut a, &env, &p.position[1]),

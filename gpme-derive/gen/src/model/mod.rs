@@ -11,10 +11,12 @@ use crate::num::Num;
 use proc_macro2::Span;
 use syn::Ident;
 
+mod constants;
 mod physics;
 mod resolve;
 mod validate;
 
+pub use constants::{MAX_CONSTANT, MAX_EXPONENT};
 pub use physics::inertia_problem;
 pub use resolve::{suggest, FUNCTIONS};
 pub use validate::validate;

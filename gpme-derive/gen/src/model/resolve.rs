@@ -1,6 +1,7 @@
 //! Name resolution: syntax expressions to model expressions over typed ids, and the helpers
 //! that read a declaration's blocks (each key once, every key known).
 
+use super::constants::{MAX_CONSTANT, MAX_EXPONENT};
 use super::{Axis, BinOp, CoordId, Expr, ParamId, PointId};
 use crate::expr::Func;
 use crate::num::Num;
@@ -76,7 +77,21 @@ impl Names<'_> {
     /// subexpression in error becomes `0` so that resolution goes on.
     pub(super) fn resolve(&self, cx: &mut Ctxt, e: &Ex, scope: Scope) -> Expr {
         match e {
-            Ex::Num(n, s) => Expr::Num(*n, *s),
+            Ex::Num(n, s) => {
+                if n.to_f64().abs() > MAX_CONSTANT {
+                    cx.error(*s, format!("`{n}` is too large: constants are at most {MAX_CONSTANT:e} in magnitude (change units, or make it a parameter)"));
+                    return Expr::Num(Num::ZERO, *s);
+                }
+                if !n.is_zero() && n.to_f64().abs() < 1.0 / MAX_CONSTANT {
+                    cx.error(*s, format!("`{n}` is too small: nonzero constants are at least {:e} in magnitude (write 0, or change units)", 1.0 / MAX_CONSTANT));
+                    return Expr::Num(Num::ZERO, *s);
+                }
+                Expr::Num(*n, *s)
+            }
+            Ex::BadNum(text, s) => {
+                cx.error(*s, non_finite(text));
+                Expr::Num(Num::ZERO, *s)
+            }
             Ex::Name(id) => self.name(cx, id, scope),
             Ex::Field(p, f) => {
                 let span = p.span();
@@ -131,7 +146,16 @@ impl Names<'_> {
                 }
             }
             Ex::Neg(x, s) => Expr::Neg(Box::new(self.resolve(cx, x, scope)), *s),
-            Ex::Pow(x, k, s) => Expr::Pow(Box::new(self.resolve(cx, x, scope)), *k, *s),
+            Ex::Pow(x, k, s) => {
+                let x = self.resolve(cx, x, scope);
+                match i32::try_from(*k) {
+                    Ok(k) if k.abs() <= MAX_EXPONENT => Expr::Pow(Box::new(x), k, *s),
+                    _ => {
+                        cx.error(*s, format!("exponent {k} is too large: `^` takes an integer between -{MAX_EXPONENT} and {MAX_EXPONENT}"));
+                        x
+                    }
+                }
+            }
             Ex::Angle(x, Unit::Rad, _) => self.resolve(cx, x, scope),
             Ex::Angle(x, Unit::Deg, s) => Expr::Deg(Box::new(self.resolve(cx, x, scope)), *s),
             Ex::Bin(l, op, r) => {
@@ -192,6 +216,11 @@ impl Names<'_> {
         }
         Expr::Num(Num::ZERO, span)
     }
+}
+
+/// The message for a literal that is not a finite `f64`.
+pub(super) fn non_finite(text: &str) -> String {
+    format!("`{text}` is not a finite number: write a number of magnitude at most {MAX_CONSTANT:e}")
 }
 
 pub(super) fn zero(span: Span) -> Ex {

@@ -1,7 +1,8 @@
 //! Validation: a parsed declaration to a resolved [`Model`], or every error at once.
 
+use super::constants;
 use super::physics::inertia_problem;
-use super::resolve::{angle, suggest, vec3, zero, Ctxt, Fields, Names, Scope};
+use super::resolve::{angle, non_finite, suggest, vec3, zero, Ctxt, Fields, Names, Scope};
 use super::{Constraint, Convention, Coord, CoordId, Expr, JointKind, Link, LinkId, Model, Param, Point};
 use crate::num::Num;
 use crate::syntax::{Decl, Ex, Value};
@@ -58,7 +59,10 @@ pub fn validate(d: Decl) -> syn::Result<Model> {
         let default = match default.literal() {
             Some(v) => v,
             None => {
-                cx.error(default.span(), "a parameter's default is a number, e.g. `a: 0.3`");
+                match bad_literal(default) {
+                    Some((text, span)) => cx.error(span, non_finite(&text)),
+                    None => cx.error(default.span(), "a parameter's default is a number, e.g. `a: 0.3`"),
+                }
                 0.0
             }
         };
@@ -277,8 +281,7 @@ pub fn validate(d: Decl) -> syn::Result<Model> {
     };
     let dependent = (0..n).map(CoordId::new).filter(|i| !independent.contains(i)).collect();
     let tip = constraints.iter().find_map(|c| c.lhs.first_point().or_else(|| c.rhs.first_point()));
-    cx.finish()?;
-    Ok(Model {
+    let model = Model {
         attrs: d.attrs,
         vis: d.vis,
         name: d.name,
@@ -292,5 +295,22 @@ pub fn validate(d: Decl) -> syn::Result<Model> {
         independent,
         dependent,
         tip,
-    })
+    };
+    // Numbers only once every name resolved: lower everything once, as the later stages will.
+    if !cx.has_errors() {
+        for (span, msg) in constants::check(&model) {
+            cx.error(span, msg);
+        }
+    }
+    cx.finish()?;
+    Ok(model)
+}
+
+/// The text and span of a literal that is not a finite number, possibly negated.
+fn bad_literal(e: &Ex) -> Option<(String, Span)> {
+    match e {
+        Ex::BadNum(t, s) => Some((t.clone(), *s)),
+        Ex::Neg(x, _) => bad_literal(x),
+        _ => None,
+    }
 }
