@@ -16,6 +16,7 @@ pub mod diff;
 pub mod dynamics;
 pub mod emit;
 pub mod expr;
+pub mod fallback;
 pub mod linalg;
 pub mod model;
 pub mod num;
@@ -33,11 +34,15 @@ pub fn parse(input: TokenStream) -> syn::Result<model::Model> {
 
 /// The whole pipeline: declaration tokens to the generated module, or compile errors.
 pub fn expand(input: TokenStream) -> TokenStream {
-    match parse(input) {
+    match parse(input.clone()) {
         Ok(model) => {
             let eq = dynamics::derive(&model);
             emit::generate(&model, &eq)
         }
-        Err(e) => e.to_compile_error(),
+        Err(e) => {
+            let mut out = e.to_compile_error();
+            out.extend(fallback::stub(input));
+            out
+        }
     }
 }
