@@ -353,9 +353,13 @@ impl Arena {
         match self.node(base).clone() {
             Node::Num(n) => match n.powi(k) {
                 Some(r) => self.num(r),
-                // The model stage rules this out (a spanned "division by zero"); kept unfolded
-                // so that the arena stays total.
-                None => self.intern(Node::Pow(base, k)),
+                // The model stage rules this out (a spanned "division by zero"). Debug builds
+                // check it (the property test `no_panic` relies on that); release builds keep
+                // the node unfolded, so that the arena stays total.
+                None => {
+                    debug_assert!(false, "0 raised to a negative power reached the arena");
+                    self.intern(Node::Pow(base, k))
+                }
             },
             Node::Pow(b, j) => self.pow(b, j * k),
             Node::Mul(fs) => {
