@@ -86,6 +86,11 @@ fn top_constants(a: &Arena, id: Id) -> Vec<f64> {
     }
 }
 
+/// Whether `x` is NaN or larger than `limit` in magnitude.
+fn exceeds(x: f64, limit: f64) -> bool {
+    x.is_nan() || x.abs() > limit
+}
+
 /// The largest exponent among a node's top-level powers.
 fn top_exponent(a: &Arena, id: Id) -> i64 {
     let exp = |t: Id| match a.node(t) {
@@ -105,7 +110,7 @@ fn top_exponent(a: &Arena, id: Id) -> i64 {
 /// records a [`Problem`] and builds something finite in its place.
 pub fn lower(a: &mut Arena, env: &Env, e: &Expr) -> Id {
     let id = lower_unchecked(a, env, e);
-    let out_of_range = |v: &f64| !(v.abs() <= MAX_CONSTANT) || (*v != 0.0 && v.abs() < 1.0 / MAX_CONSTANT);
+    let out_of_range = |v: &f64| exceeds(*v, MAX_CONSTANT) || (*v != 0.0 && v.abs() < 1.0 / MAX_CONSTANT);
     match top_constants(a, id).into_iter().find(out_of_range) {
         Some(v) if v.abs() > 1.0 => {
             env.problem(
@@ -145,7 +150,7 @@ fn lower_unchecked(a: &mut Arena, env: &Env, e: &Expr) -> Id {
             let x = lower(a, env, x);
             if let Some(n) = a.as_num(x) {
                 let v = f.apply(n.to_f64());
-                if !(v.abs() <= MAX_CONSTANT) {
+                if exceeds(v, MAX_CONSTANT) {
                     let name = f.name();
                     env.problem(*span, format!("`{name}({n})` is not a finite number of magnitude at most {MAX_CONSTANT:e}: give `{name}` an argument in its domain"));
                     return a.one();
@@ -176,7 +181,7 @@ fn lower_unchecked(a: &mut Arena, env: &Env, e: &Expr) -> Id {
                         env.problem(r.span(), "division by zero: this denominator is zero here; remove the division or change the denominator".to_string());
                         return lv;
                     }
-                    if top_constants(a, rv).iter().any(|c| !(1.0 / c.abs() <= MAX_CONSTANT)) {
+                    if top_constants(a, rv).iter().any(|c| exceeds(1.0 / c.abs(), MAX_CONSTANT)) {
                         env.problem(r.span(), format!("dividing by this overflows: its constant factor is smaller than 1/{MAX_CONSTANT:e}; change units"));
                         return lv;
                     }
@@ -198,7 +203,7 @@ fn lower_unchecked(a: &mut Arena, env: &Env, e: &Expr) -> Id {
             }
             let log_limit = MAX_CONSTANT.ln();
             let overflows =
-                top_constants(a, xv).iter().any(|c| *c != 0.0 && !(c.abs().ln() * f64::from(k) <= log_limit));
+                top_constants(a, xv).iter().any(|c| *c != 0.0 && exceeds(c.abs().ln() * f64::from(k), log_limit));
             if overflows {
                 env.problem(
                     *span,

@@ -1,15 +1,20 @@
 //! The engine behind `gpme_model!`, as an ordinary library so that tests, benchmarks and tools
 //! can reach it (the `pest_derive` / `pest_generator` split).
 //!
-//! The stages, each its own module and testable alone:
+//! The stages, each its own module with its own types and testable alone; later stages keep
+//! only `Span`s of what was written:
 //!
-//! | stage | module | job |
-//! |---|---|---|
-//! | syntax | [`syntax`] | `impl Parse` for the declaration |
-//! | model | [`model`] | resolve names, check physics; the only stage that fails |
-//! | chain | [`chain`] | D-H rows to constant transforms around pure joint motions |
-//! | expressions | [`dynamics`] over [`expr`] and [`diff`] | M, h, g, A, b, points, energies, wrenches |
-//! | emit | [`emit`], [`codegen`] | schedule, straight-line Rust, text, LaTeX, op counts |
+//! | stage | module | job | fails? |
+//! |---|---|---|---|
+//! | syntax | [`syntax`] | `impl Parse` for the declaration | syn errors |
+//! | model | [`model`] | resolve every name into typed ids, check physics and numbers | yes, only here |
+//! | lower | [`chain`] | D-H rows to constant transforms around pure joint motions, in the arena | no |
+//! | recursions | [`dynamics`] over [`expr`], [`diff`], [`linalg`] | Newton-Euler, CRBA, points, constraints | no |
+//! | schedule | [`schedule`] | reachable ids to statements, op counts | no |
+//! | render | [`render`] | statements as text and LaTeX | no |
+//! | emit | [`emit`] | statements and the generated module as Rust tokens | no |
+//!
+//! On any error [`expand`] returns the errors and a stub module ([`fallback`]).
 
 pub mod chain;
 pub mod diff;

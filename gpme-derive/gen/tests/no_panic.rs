@@ -106,7 +106,7 @@ fn odd_value(rng: &mut Rng) -> Vec<Tok> {
         2 => vec![lit("1e300")],
         3 => vec![lit("1e-320")],
         4 => vec![lit("1e400")],
-        5 => vec![ident(*rng.pick(&["NaN", "nan", "inf", "INFINITY"]))],
+        5 => vec![ident(rng.pick::<&str>(&["NaN", "nan", "inf", "INFINITY"]))],
         6 => vec![lit("0.0")],
         7 => vec![lit("99999999999999999999999")],
         _ => vec![lit("1e15")],

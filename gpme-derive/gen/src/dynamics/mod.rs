@@ -198,7 +198,11 @@ pub fn derive(model: &Model) -> Equations {
         points.push(PointExpr { position, jacobian, drift });
     }
 
-    let origin = transforms.last().expect("at least one link").p;
+    // A validated model has at least one link.
+    let origin = match transforms.last() {
+        Some(t) => t.p,
+        None => v_zero(&mut a),
+    };
     let (jacobian, drift) = jacobian_and_drift(&mut a, &mut differ, &syms, &origin);
     let tip_origin = PointExpr { position: origin, jacobian, drift };
 

@@ -245,7 +245,8 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
 /// Kinematics of the origin of the last link frame, for models without a constrained point.
 fn last_frame_origin(model: &Model, eq: &Equations) -> TokenStream {
     // The origin is the translation of T^(n); its C and d were derived with the other points.
-    let t = eq.transforms.last().expect("at least one link");
+    // A validated model has at least one link.
+    let Some(t) = eq.transforms.last() else { return TokenStream::new() };
     let n = eq.n;
     let mut outs = Vec::new();
     for r in 0..3 {

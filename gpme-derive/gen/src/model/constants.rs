@@ -50,3 +50,54 @@ pub(super) fn check(model: &Model) -> Vec<Problem> {
     problems.retain(|(span, msg)| seen.insert((format!("{span:?}"), msg.clone())));
     problems
 }
+
+#[cfg(test)]
+mod tests {
+    use std::str::FromStr;
+
+    /// The first error message for a two-link arm with `mass` on link 1 and `cons = 0` as its
+    /// constraint, or `None` if it validates.
+    fn error(mass: &str, cons: &str) -> Option<String> {
+        let src = "pub mod m { params { a: 0.3 } coordinates { q1, q2 }
+            link revolute { theta: q1, a: 0.5, alpha: 0 deg, mass: MASS }
+            link revolute { theta: q2, a: 0.4, alpha: 0 deg, mass: 1.0 }
+            point E: link 2, [0, 0, 0]; constraint c: CONS = 0; independent { q1 } }";
+        let src = src.replace("MASS", mass).replace("CONS", cons);
+        let tokens = proc_macro2::TokenStream::from_str(&src).ok()?;
+        crate::parse(tokens).err().map(|e| e.to_string())
+    }
+
+    #[test]
+    fn division_by_zero_also_after_folding() {
+        for (mass, cons) in [("1/0", "E.x"), ("1/(2-2)", "E.x"), ("a/(a-a)", "E.x"), ("1", "1/(q1-q1)")] {
+            assert!(error(mass, cons).is_some_and(|e| e.contains("division by zero")), "{mass}, {cons}");
+        }
+        // Zero only as a point coordinate (E.z of a planar arm), or only over the stand-ins.
+        assert!(error("1", "1/E.z").is_some_and(|e| e.contains("division by zero")));
+        assert!(error("1", "1/(E.x - E.x)").is_some_and(|e| e.contains("division by zero")));
+        assert!(error("1", "E.z^-2").is_some_and(|e| e.contains("negative power")));
+        assert!(error("1", "sqrt(E.z)").is_some_and(|e| e.contains("infinite derivative")));
+        assert!(error("1", "ln(E.z)").is_some_and(|e| e.contains("not a finite number")));
+    }
+
+    #[test]
+    fn constants_stay_finite_and_in_range() {
+        assert!(error("1e400", "E.x").is_some_and(|e| e.contains("not a finite number")));
+        assert!(error("1e300", "E.x").is_some_and(|e| e.contains("too large")));
+        assert!(error("1e-320", "E.x").is_some_and(|e| e.contains("too small")));
+        assert!(error("1e10 * 1e10", "E.x").is_some_and(|e| e.contains("folds to a constant")));
+        assert!(error("1", "exp(1000)").is_some_and(|e| e.contains("not a finite number")));
+        assert!(error("1", "E.x / 1e-10 / 1e-10").is_some_and(|e| e.contains("folds to a constant")));
+        assert!(error("2^5000", "E.x").is_some_and(|e| e.contains("exponent")));
+        assert!(error("((a^100)^100)^100", "E.x").is_some_and(|e| e.contains("exponent")));
+        assert_eq!(error("1.0", "(E.x / a)^2 - 1"), None);
+    }
+
+    #[test]
+    fn deep_nesting_is_an_error_not_a_stack_overflow() {
+        let deep = format!("{}1{}", "(".repeat(500), ")".repeat(500));
+        assert!(error(&deep, "E.x").is_some_and(|e| e.contains("nested deeper")));
+        let minus = format!("{}1", "- ".repeat(500));
+        assert!(error(&minus, "E.x").is_some_and(|e| e.contains("nested deeper")));
+    }
+}

@@ -84,7 +84,7 @@ pub fn validate(d: Decl) -> syn::Result<Model> {
     let gravity = match &gravity {
         None => {
             let s = d.body_span;
-            [zero(s), zero(s), Ex::Neg(Box::new(Ex::Num(crate::num::Num::parse_decimal("9.81").unwrap(), s)), s)]
+            [zero(s), zero(s), Ex::Neg(Box::new(Ex::Num(Num::Rat(981, 100), s)), s)]
         }
         Some(v) => vec3(&mut cx, Some(v), "gravity", d.body_span),
     };
