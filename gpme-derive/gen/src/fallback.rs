@@ -105,3 +105,30 @@ pub fn stub(input: TokenStream) -> TokenStream {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use std::str::FromStr;
+
+    fn expand(src: &str) -> String {
+        crate::expand(proc_macro2::TokenStream::from_str(src).unwrap_or_default()).to_string()
+    }
+
+    #[test]
+    fn errors_come_with_a_stub_of_the_declared_names() {
+        // A syntax error (no `:` after `mass`) still leaves the outline and the parameters.
+        let out = expand("pub mod arm { params { a: 0.3, b: 1 / 0, } coordinates { q1 } link revolute { mass 1 } }");
+        assert!(out.contains("compile_error"));
+        assert!(out.contains("pub mod arm"));
+        assert!(out.contains("pub struct Params { pub a : f64 , pub b : f64 , }"), "{out}");
+        assert!(out.contains("pub struct Model"));
+        assert!(out.contains("pub static INFO"));
+    }
+
+    #[test]
+    fn no_outline_no_stub() {
+        let out = expand("struct Nope;");
+        assert!(out.contains("compile_error"));
+        assert!(!out.contains("struct Params"));
+    }
+}
