@@ -137,3 +137,20 @@ fn the_reference_parser_sees_every_kind_of_use() {
     let text = "use crate::{a::b, C, d::{e, f}};\n// crate::comment\nlet x = crate::math::sqrt(2.0);";
     assert_eq!(crate_refs(text), ["a", "C", "d", "math"]);
 }
+
+#[test]
+fn no_generator_stage_after_the_model_sees_the_syntax_tree() {
+    let src = root().join("gpme-derive/gen/src");
+    let mut wrong = Vec::new();
+    for (file, text) in sources(&src) {
+        let module = module_of(&src, &file);
+        // The parser, the model stage that resolves it, and the stub emitted on errors.
+        if ["lib", "syntax", "model", "fallback"].contains(&module.as_str()) {
+            continue;
+        }
+        if crate_refs(&text).iter().any(|r| r == "syntax") {
+            wrong.push(format!("{}: `{module}` uses `crate::syntax`", file.display()));
+        }
+    }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}

@@ -11,98 +11,218 @@
 //! modified rows give `pre_i = Rx(alpha) Tx(a) Rz(theta0) Tz(d0)`, `post_i = I`. Constants are
 //! folded exactly (90 degrees gives sines and cosines of exactly 0 and 1).
 
-use crate::expr::{Arena, Func, Id, SymKind};
+use crate::expr::{Arena, Func, Id, Node, SymKind};
 use crate::linalg::{mat_mul, mat_vec, transpose, v_add, Frame, M3, V3};
-use crate::model::{Convention, JointKind, Model};
+use crate::model::{BinOp, Convention, CoordId, Expr, JointKind, LinkId, Model};
+use crate::model::{MAX_CONSTANT, MAX_EXPONENT};
 use crate::num::Num;
-use crate::syntax::{BinOp, Ex, Unit};
-use std::collections::HashMap;
+use proc_macro2::Span;
+use std::cell::RefCell;
 
 /// Symbols of the model, created once so that their printed names are the declared ones.
+/// `q`, `qd` and `qdd` are indexed by [`crate::model::CoordId`], `params` by
+/// [`crate::model::ParamId`].
 #[derive(Debug, Clone)]
 pub struct Symbols {
     pub q: Vec<Id>,
     pub qd: Vec<Id>,
     pub qdd: Vec<Id>,
-    pub params: HashMap<String, Id>,
+    pub params: Vec<Id>,
 }
 
 impl Symbols {
     pub fn new(a: &mut Arena, model: &Model) -> Symbols {
-        let mut s = Symbols { q: vec![], qd: vec![], qdd: vec![], params: HashMap::new() };
+        let mut s = Symbols { q: vec![], qd: vec![], qdd: vec![], params: vec![] };
         for (i, c) in model.coords.iter().enumerate() {
+            let c = &c.name;
             s.q.push(a.sym(&c.to_string(), SymKind::Coord(i)));
             s.qd.push(a.sym(&format!("{c}_dot"), SymKind::Vel(i)));
             s.qdd.push(a.sym(&format!("{c}_ddot"), SymKind::Acc(i)));
         }
-        for p in &model.params {
-            let name = p.name.to_string();
-            let id = a.sym(&name, SymKind::Param(name.clone()));
-            s.params.insert(name, id);
+        for (i, p) in model.params.iter().enumerate() {
+            s.params.push(a.sym(&p.name.to_string(), SymKind::Param(i)));
         }
         s
     }
 }
 
-/// How names in an expression resolve while lowering.
+/// Something lowering refused to build, at the span of what was written, and what to write.
+pub type Problem = (Span, String);
+
+/// How ids in an expression lower.
 #[derive(Debug)]
 pub struct Env<'a> {
     pub syms: &'a Symbols,
-    pub coords: &'a [String],
-    /// World coordinates of each named point (constraints only).
-    pub points: &'a HashMap<String, V3>,
+    /// Each point's coordinates (indexed by [`crate::model::PointId`]): stand-ins or world
+    /// coordinates while constraints are lowered, empty for link data.
+    pub points: &'a [V3],
+    /// What lowering refused: a division by zero, a constant that is not finite or too large.
+    /// The model stage lowers every expression once and reports these; for a validated model
+    /// the list stays empty, so later stages never see a division by zero.
+    pub problems: RefCell<Vec<Problem>>,
+}
+
+impl<'a> Env<'a> {
+    pub fn new(syms: &'a Symbols, points: &'a [V3]) -> Env<'a> {
+        Env { syms, points, problems: RefCell::new(Vec::new()) }
+    }
+
+    fn problem(&self, span: Span, msg: String) {
+        self.problems.borrow_mut().push((span, msg));
+    }
+}
+
+/// The numeric constants a node carries at its top: itself, a product's coefficient, a sum's
+/// constant term and its terms' coefficients.
+fn top_constants(a: &Arena, id: Id) -> Vec<f64> {
+    let coef = |t: Id| match a.node(t) {
+        Node::Num(n) => Some(n.to_f64()),
+        Node::Mul(fs) => fs.first().and_then(|&f| a.as_num(f)).map(Num::to_f64),
+        _ => None,
+    };
+    match a.node(id) {
+        Node::Add(ts) => ts.iter().filter_map(|&t| coef(t)).collect(),
+        _ => coef(id).into_iter().collect(),
+    }
+}
+
+/// Whether `x` is NaN or larger than `limit` in magnitude.
+fn exceeds(x: f64, limit: f64) -> bool {
+    x.is_nan() || x.abs() > limit
+}
+
+/// The largest exponent among a node's top-level powers.
+fn top_exponent(a: &Arena, id: Id) -> i64 {
+    let exp = |t: Id| match a.node(t) {
+        Node::Pow(_, k) => i64::from(*k).abs(),
+        _ => 1,
+    };
+    match a.node(id) {
+        Node::Mul(fs) => fs.iter().map(|&f| exp(f)).max().unwrap_or(1),
+        _ => exp(id),
+    }
 }
 
 /// Lowers a validated expression into the arena. Angles in degrees become radians.
-pub fn lower(a: &mut Arena, env: &Env, e: &Ex) -> Id {
+///
+/// Every operation that could leave the finite numbers is guarded: instead of dividing by a
+/// zero, raising zero to a negative power or folding a constant beyond [`MAX_CONSTANT`], it
+/// records a [`Problem`] and builds something finite in its place.
+pub fn lower(a: &mut Arena, env: &Env, e: &Expr) -> Id {
+    let id = lower_unchecked(a, env, e);
+    let out_of_range = |v: &f64| exceeds(*v, MAX_CONSTANT) || (*v != 0.0 && v.abs() < 1.0 / MAX_CONSTANT);
+    match top_constants(a, id).into_iter().find(out_of_range) {
+        Some(v) if v.abs() > 1.0 => {
+            env.problem(
+                e.span(),
+                format!(
+                    "this expression folds to a constant of about {v:.1e}, beyond {MAX_CONSTANT:e}: change units, or make one of its factors a parameter"
+                ),
+            );
+            a.one()
+        }
+        Some(v) => {
+            env.problem(
+                e.span(),
+                format!(
+                    "this expression folds to a constant of about {v:.1e}, below {:e} (its reciprocal would overflow): write 0 if it is zero, or change units",
+                    1.0 / MAX_CONSTANT
+                ),
+            );
+            a.one()
+        }
+        None => id,
+    }
+}
+
+fn lower_unchecked(a: &mut Arena, env: &Env, e: &Expr) -> Id {
     match e {
-        Ex::Num(n, _) => a.num(*n),
-        Ex::Name(id) => {
-            let s = id.to_string();
-            if s == "pi" {
-                return a.float(std::f64::consts::PI);
+        Expr::Num(n, _) => a.num(*n),
+        Expr::Pi(_) => a.float(std::f64::consts::PI),
+        Expr::Time(_) => a.sym("t", SymKind::Time),
+        Expr::Param(p, _) => env.syms.params.get(p.index()).copied().unwrap_or_else(|| a.zero()),
+        Expr::Coord(c, _) => env.syms.q.get(c.index()).copied().unwrap_or_else(|| a.zero()),
+        Expr::PointCoord(p, axis, _) => match env.points.get(p.index()) {
+            Some(v) => v[axis.index()],
+            None => a.zero(),
+        },
+        Expr::Call(f, x, span) => {
+            let x = lower(a, env, x);
+            if let Some(n) = a.as_num(x) {
+                let v = f.apply(n.to_f64());
+                if exceeds(v, MAX_CONSTANT) {
+                    let name = f.name();
+                    env.problem(*span, format!("`{name}({n})` is not a finite number of magnitude at most {MAX_CONSTANT:e}: give `{name}` an argument in its domain"));
+                    return a.one();
+                }
+                if n.is_zero() && matches!(f, Func::Sqrt) {
+                    env.problem(
+                        *span,
+                        "`sqrt` of an expression that is zero here has an infinite derivative: write `0` instead"
+                            .to_string(),
+                    );
+                    return a.zero();
+                }
             }
-            if s == "t" {
-                return a.sym("t", SymKind::Time);
-            }
-            if let Some(&p) = env.syms.params.get(&s) {
-                return p;
-            }
-            let i = env.coords.iter().position(|c| *c == s).expect("validated name");
-            env.syms.q[i]
+            a.call(*f, x)
         }
-        Ex::Field(p, f) => {
-            let v = env.points[&p.to_string()];
-            v[match f.to_string().as_str() {
-                "x" => 0,
-                "y" => 1,
-                _ => 2,
-            }]
-        }
-        Ex::Call(f, args) => {
-            let func = Func::ALL.iter().find(|(n, _)| *f == n).expect("validated function").1;
-            let x = lower(a, env, &args[0]);
-            a.call(func, x)
-        }
-        Ex::Neg(x, _) => {
+        Expr::Neg(x, _) => {
             let x = lower(a, env, x);
             a.neg(x)
         }
-        Ex::Bin(l, op, r) => {
-            let (l, r) = (lower(a, env, l), lower(a, env, r));
+        Expr::Bin(l, op, r, _) => {
+            let (lv, rv) = (lower(a, env, l), lower(a, env, r));
             match op {
-                BinOp::Add => a.add2(l, r),
-                BinOp::Sub => a.sub(l, r),
-                BinOp::Mul => a.mul2(l, r),
-                BinOp::Div => a.div(l, r),
+                BinOp::Add => a.add2(lv, rv),
+                BinOp::Sub => a.sub(lv, rv),
+                BinOp::Mul => a.mul2(lv, rv),
+                BinOp::Div => {
+                    if a.is_zero(rv) {
+                        env.problem(r.span(), "division by zero: this denominator is zero here; remove the division or change the denominator".to_string());
+                        return lv;
+                    }
+                    if top_constants(a, rv).iter().any(|c| exceeds(1.0 / c.abs(), MAX_CONSTANT)) {
+                        env.problem(r.span(), format!("dividing by this overflows: its constant factor is smaller than 1/{MAX_CONSTANT:e}; change units"));
+                        return lv;
+                    }
+                    a.div(lv, rv)
+                }
             }
         }
-        Ex::Pow(x, k, _) => {
-            let x = lower(a, env, x);
-            a.pow(x, *k)
+        Expr::Pow(x, k, span) => {
+            let xv = lower(a, env, x);
+            let k = *k;
+            if k < 0 && a.is_zero(xv) {
+                env.problem(
+                    x.span(),
+                    format!(
+                        "zero raised to the negative power {k} is a division by zero: change the base or the exponent"
+                    ),
+                );
+                return xv;
+            }
+            let log_limit = MAX_CONSTANT.ln();
+            let overflows =
+                top_constants(a, xv).iter().any(|c| *c != 0.0 && exceeds(c.abs().ln() * f64::from(k), log_limit));
+            if overflows {
+                env.problem(
+                    *span,
+                    format!(
+                        "`^{k}` makes a constant beyond {MAX_CONSTANT:e}: change units, or make the base a parameter"
+                    ),
+                );
+                return xv;
+            }
+            if top_exponent(a, xv).saturating_mul(i64::from(k).abs()) > i64::from(MAX_EXPONENT) {
+                env.problem(
+                    *span,
+                    format!("nested powers multiply to an exponent beyond {MAX_EXPONENT}: write a smaller power"),
+                );
+                return xv;
+            }
+            a.pow(xv, k)
         }
-        Ex::Angle(x, Unit::Rad, _) => lower(a, env, x),
-        Ex::Angle(x, Unit::Deg, _) => {
+        Expr::Deg(x, _) => {
             let x = lower(a, env, x);
             let k = a.float(std::f64::consts::PI / 180.0);
             a.mul2(x, k)
@@ -111,12 +231,12 @@ pub fn lower(a: &mut Arena, env: &Env, e: &Ex) -> Id {
 }
 
 /// Sine and cosine of a constant angle; exact for multiples of 90 degrees.
-pub fn angle_sin_cos(a: &mut Arena, env: &Env, e: &Ex) -> (Id, Id) {
+pub fn angle_sin_cos(a: &mut Arena, env: &Env, e: &Expr) -> (Id, Id) {
     let (inner, negate) = match e {
-        Ex::Neg(x, _) => (&**x, true),
+        Expr::Neg(x, _) => (&**x, true),
         x => (x, false),
     };
-    if let Ex::Angle(x, Unit::Deg, _) = inner {
+    if let Expr::Deg(x, _) = inner {
         let deg = lower(a, env, x);
         if let Some(Num::Rat(n, 1)) = a.as_num(deg) {
             let n = if negate { -n } else { n };
@@ -139,7 +259,7 @@ pub fn angle_sin_cos(a: &mut Arena, env: &Env, e: &Ex) -> (Id, Id) {
 #[derive(Debug, Clone)]
 pub struct ChainLink {
     pub kind: JointKind,
-    pub coord: usize,
+    pub coord: CoordId,
     /// Constant transform from `J_{i-1}` (or the base) to `J_i` at `q_i = 0`.
     pub pre: Frame,
     /// Constant transform from `J_i` to the D-H link frame `B_i`.
@@ -166,15 +286,18 @@ fn rx_tx(a: &mut Arena, sa: Id, ca: Id, len: Id) -> Frame {
 
 /// Lowers the D-H rows of a validated model.
 pub fn build(a: &mut Arena, model: &Model, syms: &Symbols) -> Chain {
-    let coords: Vec<String> = model.coords.iter().map(|c| c.to_string()).collect();
-    let no_points = HashMap::new();
-    let env = Env { syms, coords: &coords, points: &no_points };
+    build_checked(a, model, syms).0
+}
+
+/// [`build`], and what lowering refused on the way (empty for a validated model).
+pub fn build_checked(a: &mut Arena, model: &Model, syms: &Symbols) -> (Chain, Vec<Problem>) {
+    let env = Env::new(syms, &[]);
     let mut links = Vec::new();
     let mut prev_post = Frame::identity(a);
     for l in &model.links {
         let (sa, ca) = angle_sin_cos(a, &env, &l.alpha);
         let len = lower(a, &env, &l.a);
-        let offset = l.offset.clone().unwrap_or(Ex::Num(Num::ZERO, proc_macro2::Span::call_site()));
+        let offset = l.offset.clone().unwrap_or_else(Expr::zero);
         let (theta0, d0) = match l.kind {
             JointKind::Revolute => (angle_sin_cos(a, &env, &offset), lower(a, &env, &l.fixed)),
             JointKind::Prismatic => (angle_sin_cos(a, &env, &l.fixed), lower(a, &env, &offset)),
@@ -207,7 +330,7 @@ pub fn build(a: &mut Arena, model: &Model, syms: &Symbols) -> Chain {
     }
     let gravity =
         [lower(a, &env, &model.gravity[0]), lower(a, &env, &model.gravity[1]), lower(a, &env, &model.gravity[2])];
-    Chain { links, gravity }
+    (Chain { links, gravity }, env.problems.into_inner())
 }
 
 impl ChainLink {
@@ -234,7 +357,7 @@ pub fn world_frames(a: &mut Arena, chain: &Chain, syms: &Symbols) -> Vec<Frame> 
     let mut w = Frame::identity(a);
     let mut out = Vec::new();
     for l in &chain.links {
-        let x = l.joint_transform(a, syms.q[l.coord]);
+        let x = l.joint_transform(a, syms.q[l.coord.index()]);
         w = w.then(a, &x);
         out.push(w);
     }
@@ -242,8 +365,9 @@ pub fn world_frames(a: &mut Arena, chain: &Chain, syms: &Symbols) -> Vec<Frame> 
 }
 
 /// A point given in link frame `B_l` coordinates, in world coordinates.
-pub fn point_world(a: &mut Arena, chain: &Chain, world: &[Frame], link: usize, r: V3) -> V3 {
-    let in_j = chain.links[link].post.apply(a, r);
-    let rw = mat_vec(a, &world[link].r, in_j);
-    v_add(a, rw, world[link].p)
+pub fn point_world(a: &mut Arena, chain: &Chain, world: &[Frame], link: LinkId, r: V3) -> V3 {
+    let (Some(l), Some(w)) = (chain.links.get(link.index()), world.get(link.index())) else { return r };
+    let in_j = l.post.apply(a, r);
+    let rw = mat_vec(a, &w.r, in_j);
+    v_add(a, rw, w.p)
 }

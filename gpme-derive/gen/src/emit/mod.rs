@@ -1,40 +1,43 @@
-//! Stage 5, emit: the generated module, one straight-line function per term.
+//! Emit: the generated module as Rust tokens, one straight-line function per term.
 //!
 //! Output is deterministic: statement order is arena order, which depends only on the
 //! declaration. Paths into the runtime are absolute (`::gpme::runtime`), so the expansion works
 //! wherever the facade crate is a dependency.
 
 use crate::dynamics::{Equations, MassAlgorithm};
-use crate::emit::{Ops, Program};
 use crate::expr::{Id, SymKind};
 use crate::model::{Convention, JointKind, Model};
+use crate::schedule::{Ops, Program};
+use outputs::{functions, Function};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
-/// One generated function: its outputs (Rust place, printed name, node).
-struct Function {
-    name: String,
-    outputs: Vec<(TokenStream, String, Id)>,
-}
+mod outputs;
+mod stmts;
 
-fn sym_tokens(kind: &SymKind) -> TokenStream {
+fn sym_tokens(model: &Model, kind: &SymKind) -> TokenStream {
     match kind {
         SymKind::Coord(i) => quote! { q[#i] },
         SymKind::Vel(i) => quote! { qd[#i] },
         SymKind::Acc(i) => quote! { qdd[#i] },
-        SymKind::Param(name) => {
-            let f = format_ident!("{}", name);
-            quote! { p.#f }
-        }
+        SymKind::Param(i) => match model.params.get(*i) {
+            Some(p) => {
+                let f = &p.name;
+                quote! { p.#f }
+            }
+            None => quote! { 0.0f64 },
+        },
         SymKind::Time => quote! { t },
-        SymKind::Placeholder(_) => unreachable!("placeholders are substituted before emission"),
+        // Placeholders are substituted before emission; nothing reaches here.
+        SymKind::Placeholder(_) => quote! { 0.0f64 },
     }
 }
 
 /// The body of a function: `let`s, then assignments to the outputs.
-fn body(eq: &Equations, f: &Function) -> (TokenStream, Ops, String, String) {
+fn body(model: &Model, eq: &Equations, f: &Function) -> (TokenStream, Ops, String, String) {
     let roots: Vec<Id> = f.outputs.iter().map(|o| o.2).collect();
     let prog = Program::new(&eq.arena, &roots);
+    let sym_tokens = |k: &SymKind| sym_tokens(model, k);
     let lets = prog.rust_lets(&eq.arena, &sym_tokens);
     let assigns = f.outputs.iter().map(|(place, _, id)| {
         let v = prog.rust_operand(&eq.arena, *id, &sym_tokens);
@@ -44,101 +47,6 @@ fn body(eq: &Equations, f: &Function) -> (TokenStream, Ops, String, String) {
     let text = prog.text(&eq.arena, &named);
     let latex = prog.latex(&eq.arena, &named);
     (quote! { #lets #(#assigns)* }, prog.ops(), text, latex)
-}
-
-fn functions(eq: &Equations, model: &Model) -> Vec<Function> {
-    let n = eq.n;
-    let mut fs = Vec::new();
-    let mut transforms = Vec::new();
-    for (l, t) in eq.transforms.iter().enumerate() {
-        for r in 0..3 {
-            for c in 0..4 {
-                let id = if c < 3 { t.r[r][c] } else { t.p[r] };
-                transforms.push((quote! { out[#l][#r][#c] }, format!("T{}[{r}][{c}]", l + 1), id));
-            }
-        }
-    }
-    fs.push(Function { name: "transforms".into(), outputs: transforms });
-    let mass: Vec<_> = (0..n)
-        .flat_map(|i| (0..n).map(move |j| (i, j)))
-        .map(|(i, j)| (quote! { out[#i][#j] }, format!("M[{i}][{j}]"), eq.mass[i][j]))
-        .collect();
-    fs.push(Function { name: "mass_matrix".into(), outputs: mass });
-    let vector = |name: &str, v: &[Id]| -> Vec<(TokenStream, String, Id)> {
-        v.iter().enumerate().map(|(i, &id)| (quote! { out[#i] }, format!("{name}[{i}]"), id)).collect()
-    };
-    fs.push(Function { name: "coriolis".into(), outputs: vector("h", &eq.coriolis) });
-    fs.push(Function { name: "gravity".into(), outputs: vector("g", &eq.gravity) });
-    let mut terms = Vec::new();
-    for (i, j) in (0..n).flat_map(|i| (0..n).map(move |j| (i, j))) {
-        terms.push((quote! { out.mass[#i][#j] }, format!("M[{i}][{j}]"), eq.mass[i][j]));
-    }
-    for i in 0..n {
-        terms.push((quote! { out.coriolis[#i] }, format!("h[{i}]"), eq.coriolis[i]));
-    }
-    for i in 0..n {
-        terms.push((quote! { out.gravity[#i] }, format!("g[{i}]"), eq.gravity[i]));
-    }
-    let m = eq.phi.len();
-    for k in 0..m {
-        for i in 0..n {
-            terms.push((quote! { out.a[#k][#i] }, format!("A[{k}][{i}]"), eq.a[k][i]));
-        }
-    }
-    for k in 0..m {
-        terms.push((quote! { out.b[#k] }, format!("b[{k}]"), eq.b[k]));
-    }
-    fs.push(Function { name: "terms".into(), outputs: terms });
-    fs.push(Function { name: "constraints".into(), outputs: vector("Phi", &eq.phi) });
-    let mut jac = Vec::new();
-    for k in 0..m {
-        for i in 0..n {
-            jac.push((quote! { a[#k][#i] }, format!("A[{k}][{i}]"), eq.a[k][i]));
-        }
-        jac.push((quote! { phi_t[#k] }, format!("Phi_t[{k}]"), eq.phi_t[k]));
-    }
-    fs.push(Function { name: "constraint_jacobian".into(), outputs: jac });
-    fs.push(Function { name: "constraint_bias".into(), outputs: vector("b", &eq.b) });
-    for (k, p) in eq.points.iter().enumerate() {
-        let name = model.points[k].name.to_string();
-        let mut outs = Vec::new();
-        for r in 0..3 {
-            outs.push((quote! { out.position[#r] }, format!("{name}.r[{r}]"), p.position[r]));
-        }
-        for r in 0..3 {
-            for i in 0..n {
-                outs.push((quote! { out.jacobian[#r][#i] }, format!("{name}.C[{r}][{i}]"), p.jacobian[i][r]));
-            }
-        }
-        for r in 0..3 {
-            outs.push((quote! { out.drift[#r] }, format!("{name}.d[{r}]"), p.drift[r]));
-        }
-        fs.push(Function { name: format!("point_{name}"), outputs: outs });
-    }
-    fs.push(Function { name: "kinetic_energy".into(), outputs: vec![(quote! { out }, "E_k".into(), eq.kinetic)] });
-    fs.push(Function { name: "potential_energy".into(), outputs: vec![(quote! { out }, "E_p".into(), eq.potential)] });
-    fs.push(Function { name: "inverse_dynamics".into(), outputs: vector("tau", &eq.torques) });
-    let mut wr = Vec::new();
-    for (i, w) in eq.wrenches.iter().enumerate() {
-        for r in 0..3 {
-            wr.push((quote! { out[#i].force[#r] }, format!("f{}[{r}]", i + 1), w.force[r]));
-        }
-        for r in 0..3 {
-            wr.push((quote! { out[#i].moment[#r] }, format!("n{}[{r}]", i + 1), w.moment[r]));
-        }
-    }
-    fs.push(Function { name: "joint_wrenches".into(), outputs: wr });
-    let mut fm = Vec::new();
-    for i in 0..n {
-        for r in 0..3 {
-            fm.push((quote! { f0[#i][#r] }, format!("f{}_0[{r}]", i + 1), eq.force0[i][r]));
-            for c in 0..n {
-                fm.push((quote! { f1[#i][#r][#c] }, format!("f{}_1[{r}][{c}]", i + 1), eq.force1[i][r][c]));
-            }
-        }
-    }
-    fs.push(Function { name: "joint_force_map".into(), outputs: fm });
-    fs
 }
 
 /// Everything `gpme_model!` emits for a validated model.
@@ -155,7 +63,7 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
     let mut text = String::new();
     let mut latex = String::new();
     for f in functions(eq, model) {
-        let (b, ops, t, l) = body(eq, &f);
+        let (b, ops, t, l) = body(model, eq, &f);
         let ident = format_ident!("{}", f.name);
         let (adds, muls, divs, calls) = (ops.adds, ops.muls, ops.divs, ops.calls);
         let fname = f.name.as_str();
@@ -212,19 +120,19 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
     let pnames: Vec<_> = params.iter().map(|p| &p.name).collect();
     let pdefaults: Vec<Literal> = params.iter().map(|p| Literal::f64_suffixed(p.default)).collect();
     let pstrs: Vec<String> = params.iter().map(|p| p.name.to_string()).collect();
-    let coords: Vec<String> = model.coords.iter().map(|c| c.to_string()).collect();
+    let coords: Vec<String> = model.coords.iter().map(|c| c.name.to_string()).collect();
     let joints = model.links.iter().map(|l| match l.kind {
         JointKind::Revolute => quote! { ::gpme::runtime::JointKind::Revolute },
         JointKind::Prismatic => quote! { ::gpme::runtime::JointKind::Prismatic },
     });
     let point_names: Vec<String> = model.points.iter().map(|p| p.name.to_string()).collect();
-    let point_links: Vec<usize> = model.points.iter().map(|p| p.link).collect();
+    let point_links: Vec<usize> = model.points.iter().map(|p| p.link.index()).collect();
     let point_fns: Vec<_> = model.points.iter().map(|p| format_ident!("point_{}", p.name)).collect();
     let point_idx: Vec<usize> = (0..model.points.len()).collect();
     let cnames: Vec<String> = model.constraints.iter().map(|c| c.name.to_string()).collect();
-    let indep = &model.independent;
-    let dep = &model.dependent;
-    let tip_point = tip_point(model);
+    let indep: Vec<usize> = model.independent.iter().map(|c| c.index()).collect();
+    let dep: Vec<usize> = model.dependent.iter().map(|c| c.index()).collect();
+    let tip_point = model.tip.map(|k| k.index());
     let tip_info = match tip_point {
         Some(k) => quote! { Some(#k) },
         None => quote! { None },
@@ -244,7 +152,7 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
         MassAlgorithm::CompositeRigidBody => "composite rigid body",
         MassAlgorithm::NewtonEulerColumns => "Newton-Euler columns",
     };
-    let last_origin = last_frame_origin(eq);
+    let last_origin = last_frame_origin(model, eq);
     let params_doc =
         format!("Parameters of `{name_str}` (defaults as declared); all other constants are folded into the code.");
 
@@ -334,26 +242,11 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
     }
 }
 
-/// The point the constraints refer to: the tip of a programmed motion.
-fn tip_point(model: &Model) -> Option<usize> {
-    fn first_point(e: &crate::syntax::Ex) -> Option<String> {
-        use crate::syntax::Ex;
-        match e {
-            Ex::Field(p, _) => Some(p.to_string()),
-            Ex::Call(_, args) => args.iter().find_map(first_point),
-            Ex::Neg(x, _) | Ex::Pow(x, _, _) | Ex::Angle(x, _, _) => first_point(x),
-            Ex::Bin(l, _, r) => first_point(l).or_else(|| first_point(r)),
-            _ => None,
-        }
-    }
-    let name = model.constraints.iter().find_map(|c| first_point(&c.lhs).or_else(|| first_point(&c.rhs)))?;
-    model.points.iter().position(|p| p.name == name)
-}
-
 /// Kinematics of the origin of the last link frame, for models without a constrained point.
-fn last_frame_origin(eq: &Equations) -> TokenStream {
+fn last_frame_origin(model: &Model, eq: &Equations) -> TokenStream {
     // The origin is the translation of T^(n); its C and d were derived with the other points.
-    let t = eq.transforms.last().expect("at least one link");
+    // A validated model has at least one link.
+    let Some(t) = eq.transforms.last() else { return TokenStream::new() };
     let n = eq.n;
     let mut outs = Vec::new();
     for r in 0..3 {
@@ -368,7 +261,7 @@ fn last_frame_origin(eq: &Equations) -> TokenStream {
     for r in 0..3 {
         outs.push((quote! { out.drift[#r] }, format!("o.d[{r}]"), jd.drift[r]));
     }
-    let (b, ..) = body(eq, &Function { name: "last_frame_origin".into(), outputs: outs });
+    let (b, ..) = body(model, eq, &Function { name: "last_frame_origin".into(), outputs: outs });
     quote! {
         /// Kinematics of the origin of the last link frame.
         #[allow(unused_variables, clippy::all)]
