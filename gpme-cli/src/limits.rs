@@ -2,6 +2,7 @@
 //!
 //! ```toml
 //! [joints.psi1]            # by coordinate name; every key optional
+//! position = [-3.2, 3.2]   # rad or m: the joint's travel
 //! velocity = 10.0          # rad/s or m/s
 //! acceleration = 200.0     # rad/s^2 or m/s^2
 //! jerk = 1e5               # rad/s^3 or m/s^3
@@ -27,6 +28,8 @@ use crate::trajectory::Trajectory;
 #[derive(Clone, Debug, Default, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct JointLimits {
+    /// `[min, max]`, rad or m.
+    pub position: Option<[f64; 2]>,
     pub velocity: Option<f64>,
     pub acceleration: Option<f64>,
     pub jerk: Option<f64>,
@@ -103,26 +106,36 @@ impl Limits {
                 return Err(format!("a limit must be a finite number >= 0, not {v}"));
             }
         }
+        for (name, j) in &l.joints {
+            if let Some([lo, hi]) = j.position {
+                if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                    return Err(format!("[joints.{name}] position = [{lo}, {hi}]: write [min, max] with min < max"));
+                }
+            }
+        }
         Ok(l)
     }
 
-    /// Every exceeded limit of a run, in the order of the file.
+    /// Every exceeded limit of a run, in the order of the file. A value that is not a number
+    /// exceeds every limit (its peak is then NaN).
     pub fn check(&self, tr: &Trajectory) -> Vec<Violation> {
         let mut out = Vec::new();
-        let mut test = |what: String, limit: Option<f64>, series: &[f64]| {
-            let Some(limit) = limit else { return };
-            if let Some(i) = series.iter().position(|v| v.abs() > limit) {
-                let peak = series.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-                out.push(Violation { what, limit, peak, excess: peak - limit, first_at: tr.t[i] });
-            }
+        let test = |what: String, limit: Option<f64>, series: &[f64]| -> Option<Violation> {
+            let limit = limit?;
+            let i = series.iter().position(|v| !(v.abs() <= limit))?;
+            let peak = series.iter().try_fold(0.0f64, |m, v| (!v.is_nan()).then(|| m.max(v.abs()))).unwrap_or(f64::NAN);
+            Some(Violation { what, limit, peak, excess: peak - limit, first_at: tr.t[i] })
         };
         for (name, l) in &self.joints {
             let Some(j) = tr.coordinates.iter().position(|c| c == name) else { continue };
-            test(format!("joint {name} velocity"), l.velocity, &tr.qd[j]);
-            test(format!("joint {name} acceleration"), l.acceleration, &tr.qdd[j]);
-            test(format!("joint {name} jerk"), l.jerk, &derivative(&tr.t, &tr.qdd[j]));
-            test(format!("joint {name} torque"), l.torque, &tr.required[j]);
-            test(format!("joint {name} power"), l.power, &tr.power[j]);
+            if let Some(range) = l.position {
+                out.extend(travel(tr, j, range));
+            }
+            out.extend(test(format!("joint {name} velocity"), l.velocity, &tr.qd[j]));
+            out.extend(test(format!("joint {name} acceleration"), l.acceleration, &tr.qdd[j]));
+            out.extend(test(format!("joint {name} jerk"), l.jerk, &derivative(&tr.t, &tr.qdd[j])));
+            out.extend(test(format!("joint {name} torque"), l.torque, &tr.required[j]));
+            out.extend(test(format!("joint {name} power"), l.power, &tr.power[j]));
         }
         for (name, l) in &self.points {
             let Some(k) = tr.points.iter().position(|p| p == name) else { continue };
@@ -130,12 +143,65 @@ impl Limits {
                 (0..tr.len()).map(|i| (v[0][i].powi(2) + v[1][i].powi(2) + v[2][i].powi(2)).sqrt()).collect()
             };
             let jerk: [Vec<f64>; 3] = std::array::from_fn(|a| derivative(&tr.t, &tr.point_acceleration[k][a]));
-            test(format!("point {name} speed"), l.speed, &norm(&tr.point_velocity[k]));
-            test(format!("point {name} acceleration"), l.acceleration, &norm(&tr.point_acceleration[k]));
-            test(format!("point {name} jerk"), l.jerk, &norm(&jerk));
+            out.extend(test(format!("point {name} speed"), l.speed, &norm(&tr.point_velocity[k])));
+            out.extend(test(format!("point {name} acceleration"), l.acceleration, &norm(&tr.point_acceleration[k])));
+            out.extend(test(format!("point {name} jerk"), l.jerk, &norm(&jerk)));
         }
         let residual: Vec<f64> = (0..tr.len()).map(|i| tr.phi.iter().fold(0.0f64, |m, p| m.max(p[i].abs()))).collect();
-        test("constraint residual".into(), self.constraints.residual, &residual);
+        out.extend(test("constraint residual".into(), self.constraints.residual, &residual));
         out
+    }
+}
+
+/// Whether coordinate `j` leaves its travel `[min, max]`: the first time, and the farthest
+/// excursion past the bound it crosses.
+pub fn travel(tr: &Trajectory, j: usize, [lo, hi]: [f64; 2]) -> Option<Violation> {
+    let q = &tr.q[j];
+    let i = q.iter().position(|v| !(lo..=hi).contains(v))?;
+    let what = format!("joint {} position", tr.coordinates[j]);
+    if q.iter().any(|v| v.is_nan()) {
+        return Some(Violation { what, limit: hi, peak: f64::NAN, excess: f64::NAN, first_at: tr.t[i] });
+    }
+    let (min, max) = q.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+    // Report the side with the larger excursion.
+    let (limit, peak, excess) = if max - hi >= lo - min { (hi, max, max - hi) } else { (lo, min, lo - min) };
+    Some(Violation { what, limit, peak, excess, first_at: tr.t[i] })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(q: Vec<f64>, qd: Vec<f64>) -> Trajectory {
+        let n = q.len();
+        Trajectory {
+            coordinates: vec!["z4".into()],
+            t: (0..n).map(|i| i as f64 * 0.1).collect(),
+            q: vec![q],
+            qd: vec![qd],
+            qdd: vec![vec![0.0; n]],
+            required: vec![vec![0.0; n]],
+            power: vec![vec![0.0; n]],
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn a_nan_exceeds_every_limit() {
+        let l = Limits::parse("[joints.z4]\nvelocity = 1.0\n", &["z4".into()], &[]).unwrap();
+        let v = l.check(&run(vec![0.0; 3], vec![0.5, f64::NAN, 0.2]));
+        assert_eq!(v.len(), 1);
+        assert!(v[0].peak.is_nan() && v[0].first_at == 0.1, "{v:?}");
+    }
+
+    #[test]
+    fn leaving_the_travel_is_reported_with_the_farthest_excursion() {
+        let l = Limits::parse("[joints.z4]\nposition = [0.0, 0.6]\n", &["z4".into()], &[]).unwrap();
+        let v = l.check(&run(vec![0.3, 0.7, -4.49, 0.1], vec![0.0; 4]));
+        assert_eq!(v.len(), 1, "{v:?}");
+        assert_eq!((v[0].limit, v[0].peak, v[0].first_at), (0.0, -4.49, 0.1));
+        assert!((v[0].excess - 4.49).abs() < 1e-12);
+        assert!(l.check(&run(vec![0.0, 0.3, 0.6], vec![0.0; 3])).is_empty());
+        assert!(Limits::parse("[joints.z4]\nposition = [1.0, 0.5]\n", &["z4".into()], &[]).is_err());
     }
 }

@@ -24,10 +24,19 @@ impl Study {
                 return Err(e);
             }
         };
+        let names: Vec<_> = files.iter().map(|f| f.file_name().unwrap_or_default()).collect();
+        if let Some(k) = (1..names.len()).find(|&k| names[..k].contains(&names[k])) {
+            let _ = std::fs::remove_dir_all(&staging);
+            return fail(format!("two outputs are named `{}`: nothing was written", names[k].to_string_lossy()));
+        }
         let mut placed = Vec::new();
-        for f in &files {
-            let dest = out.join(f.file_name().expect("file names"));
+        for (f, name) in files.iter().zip(&names) {
+            let dest = out.join(name);
             if let Err(e) = std::fs::rename(f, &dest) {
+                // Take back what this run already placed, so that no partial study is left.
+                for p in &placed {
+                    let _ = std::fs::remove_file(p);
+                }
                 let _ = std::fs::remove_dir_all(&staging);
                 return fail(format!("cannot move `{}` into place: {e}", dest.display()));
             }

@@ -189,8 +189,11 @@ fn run_study<const N: usize, const M: usize, Mo: Model<N, M>>(
                     ))
                 })
             })
-            .collect::<Result<_, _>>()?
+            .collect::<Result<Vec<usize>, _>>()?
     };
+    if let Some(k) = (1..vib.len()).find(|&k| vib[..k].contains(&vib[k])) {
+        return fail(format!("--vibration {} is given twice: name each coordinate once", opts.vibration[k]));
+    }
     let ramp_end = setup
         .drives
         .iter()
