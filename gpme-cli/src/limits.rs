@@ -122,7 +122,7 @@ impl Limits {
         let mut out = Vec::new();
         let test = |what: String, limit: Option<f64>, series: &[f64]| -> Option<Violation> {
             let limit = limit?;
-            let i = series.iter().position(|v| !(v.abs() <= limit))?;
+            let i = series.iter().position(|v| v.is_nan() || v.abs() > limit)?;
             let peak = series.iter().try_fold(0.0f64, |m, v| (!v.is_nan()).then(|| m.max(v.abs()))).unwrap_or(f64::NAN);
             Some(Violation { what, limit, peak, excess: peak - limit, first_at: tr.t[i] })
         };
