@@ -65,6 +65,16 @@ struct StudyArgs {
     /// Slower oscillations are the task's motion, not vibration (Hz).
     #[arg(long = "vibration-min-freq", default_value_t = 10.0)]
     vibration_min_frequency: f64,
+    /// LuGre's mu_s and mu_k as the data file prints them, or swapped. Table 1 of the paper
+    /// prints mu_s = 0.1 < mu_k = 0.2 (an inverted Stribeck curve); `swapped` runs the usual one.
+    #[arg(long, value_enum, default_value = "printed")]
+    lugre_mu: LugreMu,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum LugreMu {
+    Printed,
+    Swapped,
 }
 
 #[derive(Subcommand, Debug)]
@@ -163,6 +173,7 @@ fn options(a: StudyArgs, limits: Option<&str>) -> Result<simulate::Options, Fail
             .map_err(|e| Fail(format!("limits file `{path}`: {}", e.trim().replace('\n', " "))))?;
         o.limits = Some(l);
     }
+    o.swap_mu = matches!(a.lugre_mu, LugreMu::Swapped);
     o.progress = simulate::stderr_is_terminal();
     Ok(o)
 }

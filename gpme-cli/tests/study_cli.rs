@@ -194,3 +194,23 @@ fn bad_input_is_one_line_exit_2_and_leaves_no_files() {
         assert!(listing(&out).is_empty(), "{args:?} left files in {o}: {:?}", listing(&out));
     }
 }
+
+#[test]
+fn lugre_mu_swapped_runs_the_usual_stribeck_curve() {
+    let final_q = |mu: &str| {
+        let out = scratch(&format!("mu-{mu}"));
+        let args = ["simulate", "paper_4link", "--t-end", "0.2", "--friction", "on", "--lugre-mu", mu];
+        let (code, text, err) = gpme(&[&args[..], &["--out", out.to_str().unwrap()]].concat());
+        assert_eq!(code, 0, "{err}");
+        assert_eq!(text.contains("mu_s and mu_k are swapped"), mu == "swapped", "{text}");
+        let report: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+        let q: Vec<f64> =
+            report["cases"][0]["final_q"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        q
+    };
+    let (printed, swapped) = (final_q("printed"), final_q("swapped"));
+    // Once moving, friction is about mu_k: 0.1 swapped against 0.2 printed, so the turntable
+    // travels further.
+    assert!(swapped[0] > printed[0] + 1e-3, "psi1 printed {} swapped {}", printed[0], swapped[0]);
+}

@@ -41,6 +41,8 @@ pub struct Options {
     pub limits: Option<Limits>,
     /// Show a progress bar on stderr (only when it is a terminal and a run takes over 1 s).
     pub progress: bool,
+    /// Run LuGre with each joint's mu_s and mu_k exchanged (`--lugre-mu swapped`).
+    pub swap_mu: bool,
 }
 
 impl Options {
@@ -57,6 +59,7 @@ impl Options {
             vibration_min_frequency: 10.0,
             limits: None,
             progress: false,
+            swap_mu: false,
         }
     }
 }
@@ -171,6 +174,13 @@ fn run_study<const N: usize, const M: usize, Mo: Model<N, M>>(
         (None, true) => FrictionChoice::Both,
         (Some(c), _) => c,
     };
+    let mut setup = setup;
+    if let (true, Some(lugre)) = (opts.swap_mu, setup.lugre.as_mut()) {
+        for l in lugre {
+            std::mem::swap(&mut l.mu_s, &mut l.mu_k);
+        }
+        notes.push("LuGre's mu_s and mu_k are swapped (--lugre-mu swapped)".into());
+    }
     let initial = consistent_initial_state(model, 0.0, setup.initial.q, setup.initial.qd)
         .map_err(|e| ToolError(format!("initial conditions: {e}")))?;
     let initial = gpme::runtime::State { z: setup.initial.z, ..initial };
