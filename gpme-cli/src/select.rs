@@ -74,7 +74,7 @@ impl<J: Job> Visitor for Compiled<J> {
 }
 
 /// A static description for a model read at run time (leaked once: the tool runs one model).
-fn leak_info(m: &NumericModel) -> &'static ModelInfo {
+fn leak_info(m: &NumericModel, ranges: &[Option<[f64; 2]>]) -> &'static ModelInfo {
     fn leak<T>(v: Vec<T>) -> &'static [T] {
         Box::leak(v.into_boxed_slice())
     }
@@ -85,6 +85,7 @@ fn leak_info(m: &NumericModel) -> &'static ModelInfo {
         convention: "numeric",
         coordinates: leak(m.coordinates.iter().map(|c| s(c)).collect()),
         joints: leak(m.chain.joints.iter().map(|j| j.kind).collect::<Vec<JointKind>>()),
+        ranges: leak(ranges.to_vec()),
         params: &[],
         points: leak(m.points.iter().map(|p| PointInfo { name: s(&p.name), link: p.link }).collect()),
         constraints: leak(m.constraints.iter().map(|c| s(&c.name)).collect()),
@@ -100,7 +101,7 @@ fn leak_info(m: &NumericModel) -> &'static ModelInfo {
 
 fn sized<const N: usize, const M: usize, J: Job>(file: ModelFile, job: J, path: &str) -> Result<J::Output, ToolError> {
     let m = file.numeric_model().map_err(|e| ToolError(format!("model file `{path}`: {e}")))?;
-    let info = leak_info(&m);
+    let info = leak_info(&m, &file.ranges());
     let fixed = Fixed::<N, M>::new(m, info).map_err(|e| ToolError(e.0))?;
     job.run(fixed, &file, Source::File)
 }

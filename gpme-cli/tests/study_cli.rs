@@ -214,3 +214,16 @@ fn lugre_mu_swapped_runs_the_usual_stribeck_curve() {
     // travels further.
     assert!(swapped[0] > printed[0] + 1e-3, "psi1 printed {} swapped {}", printed[0], swapped[0]);
 }
+
+#[test]
+fn leaving_a_joints_travel_is_reported() {
+    // A plane 5 m up sends the slider far below its travel of [0, 0.4] m.
+    let limits = file(&scratch("travel"), "none.toml", "");
+    let args =
+        ["check", "paper_4link", "--t-end", "0.05", "--friction", "off", "--param", "z_a=5", "--limits", &limits];
+    let (code, out, err) = gpme(&args);
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(out.contains("joint z4 position exceeds 0"), "{out}");
+    let (code, out, err) = gpme(&["check", "paper_4link", "--t-end", "0.05", "--friction", "off", "--limits", &limits]);
+    assert_eq!(code, 0, "{out}{err}");
+}

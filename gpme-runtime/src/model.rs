@@ -61,6 +61,8 @@ pub struct ModelInfo {
     pub convention: &'static str,
     pub coordinates: &'static [&'static str],
     pub joints: &'static [JointKind],
+    /// Each joint's travel `[min, max]` (rad or m), where the model declares one.
+    pub ranges: &'static [Option<[f64; 2]>],
     pub params: &'static [ParamInfo],
     pub points: &'static [PointInfo],
     pub constraints: &'static [&'static str],

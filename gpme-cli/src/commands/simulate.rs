@@ -11,7 +11,7 @@ use gpme::runtime::{
 };
 
 use crate::analysis::{feasibility, vibration};
-use crate::limits::Limits;
+use crate::limits::{Limits, Violation};
 use crate::model_file::{FrictionChoice, ModelFile, Setup};
 use crate::names::did_you_mean;
 use crate::report::{CaseResult, Study};
@@ -251,7 +251,8 @@ fn run_study<const N: usize, const M: usize, Mo: Model<N, M>>(
             .iter()
             .filter_map(|&j| vibration(&trajectory, j, vibration_from, opts.vibration_min_frequency))
             .collect();
-        let violations = opts.limits.as_ref().map(|l| l.check(&trajectory)).unwrap_or_default();
+        let mut violations = travel_violations(info, &trajectory, opts.limits.as_ref());
+        violations.extend(opts.limits.as_ref().map(|l| l.check(&trajectory)).unwrap_or_default());
         cases.push(CaseResult {
             key,
             label,
@@ -321,6 +322,22 @@ impl Job for StudyJob<'_> {
         let setup = file.setup::<N>().map_err(|e| ToolError(format!("{}: {e}", model.info().name)))?;
         run_study(&model, setup, self.0)
     }
+}
+
+/// Each joint that leaves the travel its model declares, unless the limits file sets the
+/// joint's `position` itself (then [`Limits::check`] reports it).
+fn travel_violations(info: &ModelInfo, tr: &Trajectory, limits: Option<&Limits>) -> Vec<Violation> {
+    info.ranges
+        .iter()
+        .enumerate()
+        .filter_map(|(j, r)| {
+            let own = limits.and_then(|l| l.joints.get(info.coordinates[j])).is_some_and(|l| l.position.is_some());
+            if own {
+                return None;
+            }
+            crate::limits::travel(tr, j, (*r)?)
+        })
+        .collect()
 }
 
 /// What `gpme check` prints for a study, and whether a limit was exceeded (or a run stopped).

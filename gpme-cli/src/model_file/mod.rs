@@ -140,6 +140,12 @@ pub struct JointEntry {
     pub com: [f64; 3],
     #[serde(default)]
     pub inertia: Inertia,
+    /// The joint's travel `[min, max]`: rad (revolute) or m (prismatic).
+    #[serde(default)]
+    pub range: Option<[f64; 2]>,
+    /// A revolute joint's travel in degrees, instead of `range`.
+    #[serde(default)]
+    pub range_deg: Option<[f64; 2]>,
     #[serde(default)]
     pub about: Option<String>,
 }
@@ -325,6 +331,11 @@ impl ModelFile {
         let text = std::fs::read_to_string(path)
             .map_err(|e| crate::ToolError(format!("cannot read model file `{path}`: {e}")))?;
         ModelFile::parse(&text).map_err(|e| crate::ToolError(format!("model file `{path}`: {e}")))
+    }
+
+    /// Each joint's travel in rad or m, where the file gives one.
+    pub fn ranges(&self) -> Vec<Option<[f64; 2]>> {
+        self.joints.iter().map(|j| j.range.or(j.range_deg.map(|r| r.map(f64::to_radians)))).collect()
     }
 
     /// Number of joints (and coordinates).

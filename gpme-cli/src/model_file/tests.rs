@@ -39,6 +39,7 @@ fn every_shipped_model_file_loads() {
         let m = f.numeric_model().unwrap();
         assert_eq!(m.coordinates, e.info.coordinates, "{}", e.name);
         assert_eq!(m.constraints.len(), e.info.constraints.len(), "{}", e.name);
+        assert_eq!(f.ranges(), e.info.ranges, "{}: the data file and the declaration give the same travel", e.name);
     }
 }
 
@@ -208,6 +209,16 @@ fn bad_files_name_the_path_and_the_fix() {
             "initial length",
             with(p(), "initial/q", Some(json!([0.0, 4.7]))),
             "initial.q: has 2 entries, the model has 4 joints",
+        ),
+        (
+            "range backwards",
+            with(p(), "joints/3/range", Some(json!([0.4, 0.0]))),
+            "joints[3].range: write [min, max] with min < max",
+        ),
+        (
+            "range in degrees on a slider",
+            with(with(p(), "joints/3/range", None), "joints/3/range_deg", Some(json!([0, 10]))),
+            "joints[3].range_deg: a prismatic joint's travel is in m",
         ),
         ("no joints", with(p(), "joints", Some(json!([]))), "joints: a model needs at least one joint"),
     ];

@@ -75,6 +75,15 @@ fn joint(path: &str, j: &JointEntry) -> Check {
             }
         }
     }
+    both("range", j.range.is_some(), j.range_deg.is_some())?;
+    if j.range_deg.is_some() && j.kind == JointType::Prismatic {
+        return fail(format!("{path}.range_deg"), "a prismatic joint's travel is in m: write `range`");
+    }
+    if let Some([lo, hi]) = j.range.or(j.range_deg) {
+        if lo >= hi {
+            return fail(format!("{path}.range"), format!("write [min, max] with min < max, not [{lo}, {hi}]"));
+        }
+    }
     non_negative(&format!("{path}.mass"), j.mass)?;
     let i = j.inertia;
     for (k, x) in [("xx", i.xx), ("yy", i.yy), ("zz", i.zz)] {

@@ -91,6 +91,7 @@ pub fn stub(input: TokenStream) -> TokenStream {
                 convention: "standard",
                 coordinates: &[],
                 joints: &[],
+                ranges: &[],
                 params: &[],
                 points: &[],
                 constraints: &[],

@@ -39,9 +39,9 @@ gpme::gpme_model! {
             mass: 3.0, com: [0, 0, 0],
             inertia: { xx: 0.0037, yy: 0.0024, zz: 0.0037 },
         }
-        // Slider rod: 1 kg, 0.3 m, tip E at its front end.
+        // Slider rod: 1 kg, 0.3 m, tip E at its front end; its travel of 0.4 m is assumed.
         link prismatic {
-            theta: 0 deg, d: z4, a: 0, alpha: 0 deg,
+            theta: 0 deg, d: z4, a: 0, alpha: 0 deg, range: [0, 0.4],
             mass: 1.0, com: [0, 0, -0.15],
             inertia: { xx: 0.007525, yy: 0.007525, zz: 0.00005 },
         }

@@ -125,6 +125,13 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
         JointKind::Revolute => quote! { ::gpme::runtime::JointKind::Revolute },
         JointKind::Prismatic => quote! { ::gpme::runtime::JointKind::Prismatic },
     });
+    let ranges = model.links.iter().map(|l| match l.range {
+        Some([lo, hi]) => {
+            let (lo, hi) = (proc_macro2::Literal::f64_unsuffixed(lo), proc_macro2::Literal::f64_unsuffixed(hi));
+            quote! { ::core::option::Option::Some([#lo, #hi]) }
+        }
+        None => quote! { ::core::option::Option::None },
+    });
     let point_names: Vec<String> = model.points.iter().map(|p| p.name.to_string()).collect();
     let point_links: Vec<usize> = model.points.iter().map(|p| p.link.index()).collect();
     let point_fns: Vec<_> = model.points.iter().map(|p| format_ident!("point_{}", p.name)).collect();
@@ -183,6 +190,7 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
                 convention: #convention,
                 coordinates: &[#(#coords),*],
                 joints: &[#(#joints),*],
+                ranges: &[#(#ranges),*],
                 params: &[#(::gpme::runtime::ParamInfo { name: #pstrs, default: #pdefaults }),*],
                 points: &[#(::gpme::runtime::PointInfo { name: #point_names, link: #point_links }),*],
                 constraints: &[#(#cnames),*],

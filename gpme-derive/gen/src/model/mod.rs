@@ -162,6 +162,8 @@ pub struct Link {
     /// `xx, yy, zz, xy, xz, yz`: the inertia tensor's entries about the centre of mass, in link
     /// frame axes (so `xy` is the tensor entry `-∫ x y dm`).
     pub inertia: [Expr; 6],
+    /// The joint's travel `[min, max]` (rad or m), where declared.
+    pub range: Option<[f64; 2]>,
 }
 
 #[derive(Clone, Debug)]

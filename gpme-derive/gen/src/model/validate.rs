@@ -5,13 +5,13 @@ use super::physics::inertia_problem;
 use super::resolve::{angle, non_finite, suggest, vec3, zero, Ctxt, Fields, Names, Scope};
 use super::{Constraint, Convention, Coord, CoordId, Expr, JointKind, Link, LinkId, Model, Param, Point};
 use crate::num::Num;
-use crate::syntax::{Decl, Ex, Value};
+use crate::syntax::{Decl, Ex, Unit, Value};
 use proc_macro2::Span;
 use std::collections::BTreeMap;
 use syn::Ident;
 
-const LINK_KEYS: [&str; 11] =
-    ["theta", "d", "a", "alpha", "offset", "mass", "com", "inertia", "unphysical_inertia", "name", "about"];
+const LINK_KEYS: [&str; 12] =
+    ["theta", "d", "a", "alpha", "offset", "mass", "com", "inertia", "unphysical_inertia", "range", "name", "about"];
 const INERTIA_KEYS: [&str; 6] = ["xx", "yy", "zz", "xy", "xz", "yz"];
 
 /// Validates a parsed declaration.
@@ -206,11 +206,12 @@ pub fn validate(d: Decl) -> syn::Result<Model> {
                 cx.error(at, format!("{what}: {problem}; fix the data, or write `unphysical_inertia: allowed` if this is intended (e.g. a lumped inertia about the joint axis)"));
             }
         }
+        let range = f.map.get("range").and_then(|f| travel(&mut cx, &f.value, kind));
         let mut r = |e: &Ex| names.resolve(&mut cx, e, Scope::Constant);
         let (fixed, a, alpha) = (r(&fixed), r(&a), r(&alpha));
         let (mass, com, inertia) = (r(&mass), com.each_ref().map(&mut r), inertia.each_ref().map(&mut r));
         let offset = offset.as_ref().map(r);
-        links.push(Link { kind, coord, fixed, a, alpha, offset, mass, com, inertia });
+        links.push(Link { kind, coord, fixed, a, alpha, offset, mass, com, inertia, range });
     }
 
     let mut points = Vec::new();
@@ -312,5 +313,54 @@ fn bad_literal(e: &Ex) -> Option<(String, Span)> {
         Ex::BadNum(t, s) => Some((t.clone(), *s)),
         Ex::Neg(x, _) => bad_literal(x),
         _ => None,
+    }
+}
+
+/// A joint's travel `range: [min, max]`: literal angles with a unit for a revolute joint
+/// (radians out), literal lengths in m for a prismatic one.
+fn travel(cx: &mut Ctxt, v: &Value, kind: JointKind) -> Option<[f64; 2]> {
+    let example = match kind {
+        JointKind::Revolute => "`range: [-170 deg, 170 deg]`",
+        JointKind::Prismatic => "`range: [0, 0.6]` (m)",
+    };
+    let Value::List(items, span) = v else {
+        cx.error(v.span(), format!("a joint's travel is `[min, max]`, e.g. {example}"));
+        return None;
+    };
+    let value = |cx: &mut Ctxt, e: &Ex| -> Option<f64> {
+        let v = match (kind, e) {
+            (JointKind::Revolute, Ex::Angle(x, unit, _)) => {
+                x.literal().map(|v| if *unit == Unit::Deg { v.to_radians() } else { v })
+            }
+            (JointKind::Revolute, Ex::Neg(x, _)) => match &**x {
+                Ex::Angle(y, unit, _) => y.literal().map(|v| -(if *unit == Unit::Deg { v.to_radians() } else { v })),
+                _ => None,
+            },
+            (JointKind::Prismatic, e) => e.literal(),
+            _ => None,
+        };
+        if v.is_none() {
+            let what = match kind {
+                JointKind::Revolute => "a revolute joint's travel is two literal angles with a unit",
+                JointKind::Prismatic => "a prismatic joint's travel is two literal lengths in m",
+            };
+            cx.error(e.span(), format!("{what}, e.g. {example}"));
+        }
+        v
+    };
+    match &items[..] {
+        [lo, hi] => {
+            let (lo, hi) = (value(cx, lo)?, value(cx, hi)?);
+            if lo.is_finite() && hi.is_finite() && lo < hi {
+                Some([lo, hi])
+            } else {
+                cx.error(*span, format!("a joint's travel is `[min, max]` with min < max, e.g. {example}"));
+                None
+            }
+        }
+        _ => {
+            cx.error(*span, format!("a joint's travel is `[min, max]`, e.g. {example}"));
+            None
+        }
     }
 }
