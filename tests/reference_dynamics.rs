@@ -66,6 +66,10 @@ fn rk4_converges_with_order_four() {
     assert!((ratio - 16.0).abs() <= 3.0, "error ratio {ratio}");
 }
 
+/// With `sigma0 = sigma1 = sigma2 = 0`, eq. (7) gives `mu = 0` whatever the bristle does, so the
+/// motion is the frictionless one exactly; but LuGre still runs: eq. (6) reduces to
+/// `zdot = qd`, so `z(t) = q(t) - q(0)`, and the friction loop still computes every joint's
+/// normal force, which must be Newton-Euler's at the frictionless motion.
 #[test]
 fn lugre_with_zero_sigmas_gives_the_frictionless_trajectory_exactly() {
     let model = paper_4link::Model::default();
@@ -79,10 +83,37 @@ fn lugre_with_zero_sigmas_gives_the_frictionless_trajectory_exactly() {
     let b = run_case(&model, &setup, settings, false);
     assert!(a.outcome.is_ok() && b.outcome.is_ok());
     assert_eq!(a.recorder.samples.len(), b.recorder.samples.len());
+    let q0 = a.recorder.samples[0].q;
+    let mut travelled = 0.0f64;
     for (x, y) in a.recorder.samples.iter().zip(&b.recorder.samples) {
         assert_eq!((x.q, x.qd, x.qdd), (y.q, y.qd, y.qdd), "t = {}", x.t);
         assert!(x.friction.iter().all(|f| *f == 0.0));
+        assert!(x.friction_iterations >= 1, "t = {}: the friction loop did not run", x.t);
+        for j in 0..4 {
+            // RK4 integrates zdot = qd with the same weights as qd, so this holds to round-off.
+            assert!(
+                (x.z[j] - (x.q[j] - q0[j])).abs() < 1e-12,
+                "t = {}: z{j} {} vs q - q0 {}",
+                x.t,
+                x.z[j],
+                x.q[j] - q0[j]
+            );
+            assert_eq!(x.zdot[j], x.qd[j]);
+        }
+        let mut w = [gpme::runtime::Wrench::default(); 4];
+        model.joint_wrenches(&y.q, &y.qd, &y.qdd, &mut w);
+        for j in 0..4 {
+            let fn_ne = w[j].normal_force();
+            assert!(
+                (x.normal_force[j] - fn_ne).abs() <= 1e-8 * (1.0 + fn_ne),
+                "t = {}: f_n{j} {} vs {fn_ne}",
+                x.t,
+                x.normal_force[j]
+            );
+        }
+        travelled = travelled.max(x.z.iter().fold(0.0f64, |m, z| m.max(z.abs())));
     }
+    assert!(travelled > 0.1, "the bristles never moved: {travelled}");
 }
 
 #[test]
@@ -174,19 +205,34 @@ fn step_target_with_friction_ends_in_a_friction_error_not_nan() {
     if let Drive::Spring { target, .. } = &mut setup.drives[2] {
         *target = Profile::Step { from: 0.0, to: std::f64::consts::FRAC_PI_2, at: 0.0 };
     }
+    let h = setup.settings.h;
     let case = run_case(&model, &setup, setup.settings, true);
     let err = case.outcome.unwrap_err();
     eprintln!("step target: {err}");
-    match err {
-        SimError::FrictionNotConverged { t, last, .. } | SimError::NonFinite { t, last } => {
-            assert!(t > 0.0 && t < 0.1, "stopped at {t}");
-            assert!(last.q.iter().chain(&last.qd).all(|x| x.is_finite()));
-            assert!(matches!(err, SimError::FrictionNotConverged { .. }), "{err}");
-        }
-        other => panic!("unexpected error {other}"),
-    }
-    assert!(!case.recorder.samples.is_empty());
+    let SimError::FrictionNotConverged { t, stage_t, last, iterations, change, grew } = err else {
+        panic!("unexpected error {err}");
+    };
+    // `t` is the last completed step: a whole number of steps, not an RK4 stage.
+    let k = (t / h).round();
+    assert!(k >= 1.0 && (t - k * h).abs() <= 1e-12 * t, "t = {t} is not a multiple of h");
+    assert!(t <= stage_t && stage_t <= t + h * (1.0 + 1e-12), "t = {t}, stage_t = {stage_t}");
+    // README: "ends in a FrictionNotConverged error at 11.65 ms" (the stage; the step began at t).
+    assert!((11.0e-3..=12.5e-3).contains(&stage_t), "stage_t = {stage_t}");
+    assert_eq!(iterations, setup.settings.friction_max_iterations);
+    assert!(change > setup.settings.friction_tolerance && change.is_finite(), "change {change}");
+    eprintln!("step target: t = {t}, stage_t = {stage_t}, change {change:.3e}, grew {grew}");
+    // `last` is the state at `t`, and the recorder's last sample is that state.
+    assert_eq!(last.t, t);
+    assert!(last.q.iter().chain(&last.qd).chain(&last.z).all(|x| x.is_finite()));
+    let end = case.recorder.samples.last().unwrap();
+    assert!(stage_t > t, "the first stage failed: no sample at t");
+    assert_eq!((end.t, end.q, end.qd, end.z), (last.t, last.q, last.qd, last.z));
+    assert_eq!(case.recorder.samples.len(), k as usize + 1);
     assert!(case.recorder.samples.iter().all(|s| s.q.iter().chain(&s.qd).chain(&s.qdd).all(|x| x.is_finite())));
+    // The message is one line and states what was observed, not a claim about existence.
+    let text = err.to_string();
+    assert!(!text.contains('\n') && text.contains(&format!("{iterations} iterations")), "{text}");
+    assert!(!text.contains("no motion"), "{text}");
     // 15.7 kNm at t = 0: the spring's torque on psi3 when the target jumps to 90 deg.
     let t0 = case.recorder.samples[0].applied[2];
     assert!((t0 - 1e4 * std::f64::consts::FRAC_PI_2).abs() < 1e-9, "{t0}");

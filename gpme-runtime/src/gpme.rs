@@ -87,6 +87,8 @@ pub enum GpmeError {
     SingularKdc,
     /// The assembled system is singular (rank-deficient constraint rows, or a degenerate M).
     SingularSystem,
+    /// `A A'` is singular, so [`multipliers`] cannot determine `lambda` (rank-deficient `A`).
+    SingularMultipliers,
 }
 
 impl<const N: usize, const M: usize> Gpme<N, M> {
@@ -187,7 +189,7 @@ pub fn multipliers<const N: usize, const M: usize>(
         }
         rhs[i] = dot(&terms.a[i], &r);
     }
-    let lu = Lu::new(&aat).map_err(|_| GpmeError::SingularSystem)?;
+    let lu = Lu::new(&aat).map_err(|_| GpmeError::SingularMultipliers)?;
     lu.solve(&mut rhs);
     Ok(rhs)
 }

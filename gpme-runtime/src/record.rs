@@ -1,6 +1,6 @@
 //! What a run records: one [`Sample`] per step, handed to a [`Recorder`].
 
-use crate::gpme;
+use crate::gpme::{self, GpmeError};
 use crate::state::{RightHandSide, State};
 use crate::{Model, PointKinematics};
 
@@ -42,13 +42,23 @@ impl<const N: usize, const M: usize> Sample<N, M> {
     /// The sample at `s` from its right-hand side `e`. The multipliers, powers and residuals are
     /// computed here and not in the right-hand side because only recorded states need them, not
     /// the inner stages of RK4.
-    pub fn new<Mo: Model<N, M> + ?Sized>(model: &Mo, s: &State<N>, e: &RightHandSide<N, M>) -> Sample<N, M> {
+    ///
+    /// Fails with [`GpmeError::SingularMultipliers`] when `A A'` is singular: a sample never
+    /// carries NaN multipliers (NaN would pass every limit check and turn the constraint forces,
+    /// the powers and the run's work into NaN). [`Simulation::run`](crate::Simulation::run)
+    /// then stops with [`SimError::Singular`](crate::SimError::Singular) at this sample's time.
+    /// `A A'` squares the conditioning of `A`, so this can fail where eq. (12) still solves (for
+    /// rows of `A` within about 1e-6 of dependent).
+    pub fn new<Mo: Model<N, M> + ?Sized>(
+        model: &Mo,
+        s: &State<N>,
+        e: &RightHandSide<N, M>,
+    ) -> Result<Sample<N, M>, GpmeError> {
         let mut f = [0.0; N];
         for j in 0..N {
             f[j] = e.applied[j] + e.friction[j] - e.terms.coriolis[j] - e.terms.gravity[j];
         }
-        // A has full row rank whenever the step that produced `e` succeeded.
-        let lambda = gpme::multipliers(&e.terms, &f, &e.qdd).unwrap_or([f64::NAN; M]);
+        let lambda = gpme::multipliers(&e.terms, &f, &e.qdd)?;
         let mut constraint_force = [0.0; N];
         for k in 0..M {
             for j in 0..N {
@@ -67,7 +77,7 @@ impl<const N: usize, const M: usize> Sample<N, M> {
         for k in 0..M {
             phi_dot[k] += gpme::dot(&a[k], &s.qd);
         }
-        Sample {
+        Ok(Sample {
             t: s.t,
             q: s.q,
             qd: s.qd,
@@ -87,7 +97,7 @@ impl<const N: usize, const M: usize> Sample<N, M> {
             friction_iterations: e.friction_iterations,
             kinetic_energy: model.kinetic_energy(&s.q, &s.qd),
             potential_energy: model.potential_energy(&s.q),
-        }
+        })
     }
 
     /// Position, velocity `C qd` and acceleration `C qdd + d` of declared point `k`.

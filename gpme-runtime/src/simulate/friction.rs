@@ -4,6 +4,7 @@
 //! kept by the caller), and gets `f_n` from the generated affine joint-force map, evaluated once
 //! per state because Newton-Euler is linear in `qdd`.
 
+use super::error::FRICTION_TREND_WINDOW;
 use super::{finite, Settings, SimError};
 use crate::gpme;
 use crate::lugre::LuGre;
@@ -38,6 +39,8 @@ pub(super) fn resolve<const N: usize, const M: usize, Mo: Model<N, M>>(
     let mut normal = warm;
     let mut iterations = 0;
     let (mut relaxation, mut previous_residual) = (1.0f64, [0.0; N]);
+    // The last FRICTION_TREND_WINDOW + 1 changes, ring-buffered, to report the trend on failure.
+    let mut history = [0.0f64; FRICTION_TREND_WINDOW + 1];
     loop {
         for j in 0..N {
             friction[j] = lugre[j].force(mu[j], normal[j]);
@@ -53,8 +56,9 @@ pub(super) fn resolve<const N: usize, const M: usize, Mo: Model<N, M>>(
             change = change.max((f_new[j] - normal[j]).abs() / (1.0 + f_new[j].abs()));
         }
         if !change.is_finite() || !finite(&qdd) {
-            return Err(SimError::NonFinite { t: s.t, last: *s });
+            return Err(SimError::NonFinite { t: s.t, stage_t: s.t, last: *s });
         }
+        history[iterations % history.len()] = change;
         if change <= settings.friction_tolerance {
             return Ok(Resolved { qdd, friction, normal_force: f_new, iterations });
         }
@@ -82,7 +86,16 @@ pub(super) fn resolve<const N: usize, const M: usize, Mo: Model<N, M>>(
             normal[j] += relaxation * r[j];
         }
         if iterations >= settings.friction_max_iterations {
-            return Err(SimError::FrictionNotConverged { t: s.t, iterations, change, last: *s });
+            // `iterations - FRICTION_TREND_WINDOW`, or the first iteration if there were fewer.
+            let earlier = history[iterations.saturating_sub(FRICTION_TREND_WINDOW).max(1) % history.len()];
+            return Err(SimError::FrictionNotConverged {
+                t: s.t,
+                stage_t: s.t,
+                iterations,
+                change,
+                grew: change > earlier,
+                last: *s,
+            });
         }
     }
 }

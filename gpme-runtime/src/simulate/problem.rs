@@ -34,7 +34,9 @@ pub enum Form {
 pub struct Settings {
     /// Step (s).
     pub h: f64,
-    /// End time (s).
+    /// End time (s). [`Simulation::run`](super::Simulation::run) ends exactly here: when
+    /// `t_end` is not a whole number of steps `h` after the initial time, its last step is
+    /// shortened (a remainder below `1e-9 h` counts as round-off, not as a step).
     pub t_end: f64,
     pub stabilization: Stabilization,
     pub form: Form,

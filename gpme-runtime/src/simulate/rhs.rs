@@ -41,9 +41,12 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             }
         }
         let gpme_sys = match self.settings.form {
-            Form::Projected => {
-                Some(Gpme::assemble(&terms, split).map_err(|reason| SimError::Singular { t: s.t, reason, last: *s })?)
-            }
+            Form::Projected => Some(Gpme::assemble(&terms, split).map_err(|reason| SimError::Singular {
+                t: s.t,
+                stage_t: s.t,
+                reason,
+                last: *s,
+            })?),
             Form::Multipliers => None,
         };
         let solve = |friction: &[f64; N]| -> Result<[f64; N], SimError<N>> {
@@ -55,7 +58,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
                 Some(g) => Ok(g.solve(split, &f, &bias)),
                 None => gpme::multiplier_form(&terms, &f, &bias)
                     .map(|(qdd, _)| qdd)
-                    .map_err(|reason| SimError::Singular { t: s.t, reason, last: *s }),
+                    .map_err(|reason| SimError::Singular { t: s.t, stage_t: s.t, reason, last: *s }),
             }
         };
         let (qdd, friction, normal, iterations) = match &p.friction {
@@ -66,7 +69,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             }
         };
         if !finite(&qdd) || !finite(&zdot) {
-            return Err(SimError::NonFinite { t: s.t, last: *s });
+            return Err(SimError::NonFinite { t: s.t, stage_t: s.t, last: *s });
         }
         self.warm_normal_force = normal;
         self.max_friction_iterations = self.max_friction_iterations.max(iterations);

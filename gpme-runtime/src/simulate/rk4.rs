@@ -26,14 +26,27 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         Simulation { settings, warm_normal_force: [0.0; N], max_friction_iterations: 0, steps: 0 }
     }
 
-    /// One RK4 step from `s`; returns the new state and the evaluation at `s` (its first stage).
+    /// One RK4 step of `settings.h` from `s`; returns the new state and the evaluation at `s`
+    /// (its first stage). On error `t` and `last` are `s` (see [`SimError`]).
     pub fn step<Mo: Model<N, M>, E: Forces<N>>(
         &mut self,
         p: &Problem<Mo, E, N>,
         s: &State<N>,
     ) -> Result<(State<N>, RightHandSide<N, M>), SimError<N>> {
-        let h = self.settings.h;
         let k1 = self.evaluate(p, s)?;
+        let next = self.advance(p, s, &k1, self.settings.h)?;
+        Ok((next, k1))
+    }
+
+    /// The rest of an RK4 step of length `h` from `s`, whose first stage `k1` is known. Errors
+    /// in a later stage report the stage's time as `stage_t` and `s` as the last state.
+    fn advance<Mo: Model<N, M>, E: Forces<N>>(
+        &mut self,
+        p: &Problem<Mo, E, N>,
+        s: &State<N>,
+        k1: &RightHandSide<N, M>,
+        h: f64,
+    ) -> Result<State<N>, SimError<N>> {
         let stage = |d: &RightHandSide<N, M>, dqd: &[f64; N], c: f64| {
             let mut x = *s;
             x.t = s.t + c;
@@ -44,12 +57,13 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             }
             x
         };
-        let s2 = stage(&k1, &s.qd, h / 2.0);
-        let k2 = self.evaluate(p, &s2)?;
+        let in_step = |e: SimError<N>| e.in_step_from(s);
+        let s2 = stage(k1, &s.qd, h / 2.0);
+        let k2 = self.evaluate(p, &s2).map_err(in_step)?;
         let s3 = stage(&k2, &s2.qd, h / 2.0);
-        let k3 = self.evaluate(p, &s3)?;
+        let k3 = self.evaluate(p, &s3).map_err(in_step)?;
         let s4 = stage(&k3, &s3.qd, h);
-        let k4 = self.evaluate(p, &s4)?;
+        let k4 = self.evaluate(p, &s4).map_err(in_step)?;
         let mut next = *s;
         next.t = s.t + h;
         for j in 0..N {
@@ -58,38 +72,70 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             next.z[j] = s.z[j] + h / 6.0 * (k1.zdot[j] + 2.0 * k2.zdot[j] + 2.0 * k3.zdot[j] + k4.zdot[j]);
         }
         if !finite(&next.q) || !finite(&next.qd) || !finite(&next.z) {
-            return Err(SimError::NonFinite { t: s.t, last: *s });
+            return Err(SimError::NonFinite { t: s.t, stage_t: next.t, last: *s });
         }
         if self.settings.stabilization == Stabilization::Projection {
-            project(p.model, &mut next, self.settings.projection_tolerance)
-                .map_err(|residual| SimError::ConstraintsNotSatisfied { t: next.t, residual, last: *s })?;
+            project(p.model, &mut next, self.settings.projection_tolerance).map_err(|residual| {
+                SimError::ConstraintsNotSatisfied { t: s.t, stage_t: next.t, residual, last: *s }
+            })?;
         }
         self.steps += 1;
-        Ok((next, k1))
+        Ok(next)
     }
 
     /// Integrates from `initial` to `settings.t_end`, recording every step and the end state.
-    /// On error the recorder holds the trajectory up to the last good state.
+    /// Steps are `settings.h` long and step `k` ends at `initial.t + k h`; when `t_end` is not a
+    /// whole number of steps after `initial.t` the last step is shortened to end exactly at
+    /// `t_end` (a remainder of at most `1e-9 h` counts as none, so round-off in `t_end / h` never
+    /// adds a sliver of a step). On error the recorder holds the trajectory up to the error's
+    /// `last` state (see [`SimError`]).
     pub fn run<Mo: Model<N, M>, E: Forces<N>, R: Recorder<N, M>>(
         &mut self,
         p: &Problem<Mo, E, N>,
         initial: State<N>,
         recorder: &mut R,
     ) -> Result<State<N>, SimError<N>> {
-        let (h, t_end) = (self.settings.h, self.settings.t_end);
-        if !(h > 0.0 && h.is_finite() && t_end >= 0.0 && t_end.is_finite()) {
+        let (h, t_end, t0) = (self.settings.h, self.settings.t_end, initial.t);
+        if !(h > 0.0 && h.is_finite() && t0.is_finite() && t_end >= t0 && t_end.is_finite()) {
             return Err(SimError::BadSettings);
         }
-        let steps = libm::round(t_end / h) as usize;
+        let (full, last_step) = step_plan(t_end - t0, h);
         let mut s = initial;
-        for k in 0..steps {
-            let (next, eval) = self.step(p, &s)?;
-            recorder.record(p.model, &Sample::new(p.model, &s, &eval));
-            s = next;
-            s.t = (k + 1) as f64 * h;
+        let n = full + usize::from(last_step.is_some());
+        for k in 0..n {
+            // The sample at `s` is recorded as soon as its right-hand side is known, so that a
+            // failure later in the step leaves the recorder ending at `s`, the error's `last`.
+            let eval = self.evaluate(p, &s)?;
+            recorder.record(p.model, &sample(p.model, &s, &eval)?);
+            let length = if k < full { h } else { last_step.unwrap_or(h) };
+            s = self.advance(p, &s, &eval, length)?;
+            // Times are set, not summed, so that they carry no accumulated round-off.
+            s.t = if k + 1 == n { t_end } else { t0 + (k + 1) as f64 * h };
         }
         let eval = self.evaluate(p, &s)?;
-        recorder.record(p.model, &Sample::new(p.model, &s, &eval));
+        recorder.record(p.model, &sample(p.model, &s, &eval)?);
         Ok(s)
     }
+}
+
+/// How `duration` splits into steps of `h`: the number of full steps and the length of a
+/// shortened last one, if any. A remainder within `1e-9 h` of zero or of `h` is round-off (or
+/// within the round-off of `duration / h` itself, for runs of millions of steps).
+fn step_plan(duration: f64, h: f64) -> (usize, Option<f64>) {
+    let ratio = duration / h;
+    let nearest = libm::round(ratio);
+    if (ratio - nearest).abs() <= 1e-9f64.max(8.0 * f64::EPSILON * ratio) {
+        return (nearest as usize, None);
+    }
+    let full = libm::floor(ratio);
+    (full as usize, Some(duration - full * h))
+}
+
+/// The sample at `s`, or the run-stopping error when its multipliers cannot be determined.
+fn sample<const N: usize, const M: usize, Mo: Model<N, M>>(
+    model: &Mo,
+    s: &State<N>,
+    eval: &RightHandSide<N, M>,
+) -> Result<Sample<N, M>, SimError<N>> {
+    Sample::new(model, s, eval).map_err(|reason| SimError::Singular { t: s.t, stage_t: s.t, reason, last: *s })
 }

@@ -80,7 +80,13 @@ pub fn consistent_initial_state<const N: usize, const M: usize, Mo: Model<N, M>>
     q_guess: [f64; N],
     qd_guess: [f64; N],
 ) -> Result<State<N>, SimError<N>> {
-    let mut s = State { t, q: q_guess, qd: qd_guess, z: [0.0; N] };
-    project(model, &mut s, 1e-13).map_err(|residual| SimError::ConstraintsNotSatisfied { t, residual, last: s })?;
+    let guess = State { t, q: q_guess, qd: qd_guess, z: [0.0; N] };
+    let mut s = guess;
+    project(model, &mut s, 1e-13).map_err(|residual| SimError::ConstraintsNotSatisfied {
+        t,
+        stage_t: t,
+        residual,
+        last: guess,
+    })?;
     Ok(s)
 }
