@@ -53,3 +53,114 @@ impl LuGre {
         -mu * normal_force * self.lever
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! Against closed forms worked by hand, with Table 1's revolute data (note `mu_s < mu_k`
+    //! there) and a prismatic joint.
+
+    use super::LuGre;
+
+    /// Table 1, links 1 to 3, with a 50 mm joint (lever 0.025 m) and a nonzero `sigma2` so that
+    /// the viscous term is seen.
+    const REVOLUTE: LuGre = LuGre {
+        mu_s: 0.1,
+        mu_k: 0.2,
+        sigma0: 2.5,
+        sigma1: 1.5811388300841898,
+        sigma2: 0.3,
+        stribeck_velocity: 0.175,
+        lever: 0.025,
+    };
+    /// Table 1, link 4, with `mu_s > mu_k` for a falling Stribeck curve.
+    const PRISMATIC: LuGre =
+        LuGre { mu_s: 0.3, mu_k: 0.2, sigma0: 25.0, sigma1: 5.0, sigma2: 0.0, stribeck_velocity: 0.001, lever: 1.0 };
+
+    fn close(a: f64, b: f64, tol: f64) -> bool {
+        (a - b).abs() <= tol * (1.0 + b.abs())
+    }
+
+    #[test]
+    fn stribeck_curve_matches_hand_values() {
+        // g(v) = mu_k + (mu_s - mu_k) exp(-(v / v_s)^2); e^-1 = 0.36787944117144233,
+        // e^-4 = 0.018_315_638_888_734_18.
+        let cases = [
+            (REVOLUTE, 0.0, 0.1),
+            (REVOLUTE, 0.175, 0.2 - 0.1 * 0.36787944117144233),
+            (REVOLUTE, -0.175, 0.2 - 0.1 * 0.36787944117144233),
+            (REVOLUTE, 0.35, 0.2 - 0.1 * 0.018_315_638_888_734_18),
+            (REVOLUTE, 100.0, 0.2),
+            (PRISMATIC, 0.0, 0.3),
+            (PRISMATIC, 0.001, 0.2 + 0.1 * 0.36787944117144233),
+            (PRISMATIC, -0.002, 0.2 + 0.1 * 0.018_315_638_888_734_18),
+        ];
+        for (l, v, g) in cases {
+            assert!(close(l.stribeck(v), g, 1e-15), "g({v}) = {} by hand {g}", l.stribeck(v));
+        }
+    }
+
+    #[test]
+    fn steady_state_friction_is_g_plus_sigma2_v_with_the_sign_of_v() {
+        for l in [REVOLUTE, PRISMATIC] {
+            for v in [0.01, 0.175, 2.0, -0.05, -3.0] {
+                let g = l.stribeck(v);
+                let z_ss = v.signum() * g / l.sigma0;
+                let (mu, zdot) = l.coefficient(v, z_ss);
+                assert!(zdot.abs() < 1e-15, "zdot at the steady bristle: {zdot}");
+                let expected = v.signum() * g + l.sigma2 * v;
+                assert!(close(mu, expected, 1e-14), "mu({v}) = {mu}, by hand {expected}");
+                // The force opposes the motion whatever the normal force.
+                assert!(l.force(mu, 40.0) * v < 0.0, "v = {v}: force {}", l.force(mu, 40.0));
+            }
+        }
+    }
+
+    #[test]
+    fn bristle_rate_and_odd_symmetry() {
+        let l = REVOLUTE;
+        let (v, z) = (0.2, 0.03);
+        // zdot = v (1 - sigma0 z sgn(v) / g(v)), mu = sigma0 z + sigma1 zdot + sigma2 v.
+        let g = 0.2 - 0.1 * libm::exp(-(0.2f64 / 0.175).powi(2));
+        let zdot = v * (1.0 - 2.5 * z / g);
+        let (mu, zd) = l.coefficient(v, z);
+        assert!(close(zd, zdot, 1e-15) && close(mu, 2.5 * z + 1.5811388300841898 * zdot + 0.3 * v, 1e-15));
+        let (mu_neg, zd_neg) = l.coefficient(-v, -z);
+        assert!(close(mu_neg, -mu, 1e-15) && close(zd_neg, -zd, 1e-15), "not odd: {mu_neg} {zd_neg}");
+        // At rest the bristle does not move and only its deflection acts.
+        assert_eq!(l.coefficient(0.0, z), (2.5 * z, 0.0));
+    }
+
+    /// At constant `v > 0`, eq. (6) is linear in `z`: `z(t) = g/sigma0 (1 - exp(-sigma0 v t / g))`.
+    #[test]
+    fn bristle_approaches_g_over_sigma0() {
+        let l = PRISMATIC;
+        // v = 10 v_s, so g = mu_k to 1e-43 and the time constant g / (sigma0 v) is 0.8 s.
+        let v = 0.01;
+        let g = l.stribeck(v);
+        let (mut z, h) = (0.0, 1e-3);
+        for k in 0..5000 {
+            // RK4 on zdot(v, z).
+            let k1 = l.zdot(v, z);
+            let k2 = l.zdot(v, z + h / 2.0 * k1);
+            let k3 = l.zdot(v, z + h / 2.0 * k2);
+            let k4 = l.zdot(v, z + h * k3);
+            z += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+            let t = (k + 1) as f64 * h;
+            let exact = g / l.sigma0 * (1.0 - libm::exp(-l.sigma0 * v * t / g));
+            assert!((z - exact).abs() < 1e-12, "t = {t}: z {z}, closed form {exact}");
+        }
+        // After 6.25 time constants the bristle is within 0.2 % of g / sigma0, from below.
+        let z_ss = g / l.sigma0;
+        assert!(z < z_ss && (z_ss - z) < 2e-3 * z_ss, "z(5 s) = {z}, g / sigma0 = {z_ss}");
+        assert!(l.zdot(v, z_ss).abs() < 1e-18 && l.zdot(v, 2.0 * z_ss) < 0.0 && l.zdot(v, 0.5 * z_ss) > 0.0);
+    }
+
+    #[test]
+    fn revolute_lever_and_prismatic_force() {
+        // Revolute: mu f_n d / 2 = 0.12 * 400 N * 0.025 m = 1.2 Nm, opposing.
+        assert!(close(REVOLUTE.force(0.12, 400.0), -1.2, 1e-15), "{}", REVOLUTE.force(0.12, 400.0));
+        // Prismatic: mu f_n = 0.12 * 400 N = 48 N.
+        assert!(close(PRISMATIC.force(0.12, 400.0), -48.0, 1e-15));
+        assert!(close(PRISMATIC.force(-0.12, 400.0), 48.0, 1e-15));
+    }
+}
