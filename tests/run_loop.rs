@@ -45,8 +45,9 @@ fn t_end_between_steps_shortens_the_last_step() {
 
 #[test]
 fn t_end_a_multiple_of_h_up_to_round_off_takes_no_extra_step() {
-    // 1.0 / 1e-4 and 0.3 / 0.1 are not whole numbers in floating point.
-    for (h, t_end, n) in [(1e-4, 1.0, 10_000), (0.1, 0.3, 3), (1e-3, 0.7, 700)] {
+    // 0.3 / 0.1 and 0.7 / 1e-3 fall just below a whole number in floating point, 2.7 / 0.3 just
+    // above it (9.000000000000002, where a sliver of a tenth step would follow).
+    for (h, t_end, n) in [(1e-4, 1.0, 10_000), (0.1, 0.3, 3), (1e-3, 0.7, 700), (0.3, 2.7, 9)] {
         let (end, rec, steps) = push_run(h, t_end);
         let end = end.unwrap();
         assert_eq!(steps, n, "h = {h}, t_end = {t_end}");
