@@ -116,46 +116,76 @@ fn lugre_with_zero_sigmas_gives_the_frictionless_trajectory_exactly() {
     assert!(travelled > 0.1, "the bristles never moved: {travelled}");
 }
 
+/// `x` within a factor `f` of the README's figure `quoted`.
+fn within_factor(x: f64, quoted: f64, f: f64) -> bool {
+    x >= quoted / f && x <= quoted * f
+}
+
+/// The README's reference-dynamics figures, each in a window around the quoted value:
+/// "Largest |Phi|: 4.3e-11 without friction and 1.8e-11 with it, unstabilised; 1e-12 with
+/// projection", "At most 7 friction iterations per stage", "Halving h changes q(1 s) by 1.6e-8
+/// without friction and 5.3e-8 with it".
 #[test]
-fn paper_study_runs_both_cases_with_small_residuals_and_converges_in_h() {
+fn paper_study_reproduces_the_readme_figures() {
     let model = paper_4link::Model::default();
     let setup = paper_setup().unwrap();
-    for friction in [false, true] {
+    for (friction, phi_quoted, halving_quoted) in [(false, 4.3e-11, 1.6e-8), (true, 1.8e-11, 5.3e-8)] {
         let case = run_case(&model, &setup, setup.settings, friction);
         let end = case.outcome.unwrap_or_else(|e| panic!("friction {friction}: {e}"));
-        assert!((end.t - 1.0).abs() < 1e-12);
+        assert_eq!(end.t, 1.0);
         let s = case.recorder.summary();
         eprintln!(
-            "friction {friction}: max |Phi| {:.2e}, max |dPhi/dt| {:.2e}, friction iterations <= {}, energy balance error {:.2e} J of work {:.2} J",
+            "friction {friction}: max |Phi| {:.3e}, max |dPhi/dt| {:.3e}, friction iterations <= {}, energy balance error {:.2e} J of work {:.2} J",
             s.max_phi, s.max_phi_dot, case.max_friction_iterations, s.energy_balance_error, s.work
         );
-        assert!(s.max_phi < 1e-9 && s.max_phi_dot < 1e-8, "unstabilised residuals {} {}", s.max_phi, s.max_phi_dot);
+        // Residuals near round-off: a factor-2 window.
+        assert!(within_factor(s.max_phi, phi_quoted, 2.0), "friction {friction}: max |Phi| {:e}", s.max_phi);
+        assert!(s.max_phi_dot < 1e-9, "friction {friction}: max |dPhi/dt| {:e}", s.max_phi_dot);
+        if friction {
+            let n = case.max_friction_iterations;
+            assert!((2..=7).contains(&n), "{n} friction iterations per stage");
+        } else {
+            assert_eq!(case.max_friction_iterations, 0);
+        }
         let half = run_case(&model, &setup, Settings { h: setup.settings.h / 2.0, ..setup.settings }, friction);
         let end_half = half.outcome.unwrap();
         let change = end.q.iter().zip(&end_half.q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-        eprintln!("friction {friction}: halving h changes q(1 s) by {change:.2e}");
-        assert!(change < 1e-7, "halving h changed q(1 s) by {change:e}");
+        eprintln!("friction {friction}: halving h changes q(1 s) by {change:.3e}");
+        // Truncation error, not round-off: a 10 % window.
+        assert!(
+            within_factor(change, halving_quoted, 1.1),
+            "friction {friction}: halving h changed q(1 s) by {change:e}"
+        );
+        let projected =
+            run_case(&model, &setup, Settings { stabilization: Stabilization::Projection, ..setup.settings }, friction);
+        projected.outcome.unwrap();
+        let p = projected.recorder.summary();
+        eprintln!("friction {friction}, projection: max |Phi| {:.3e}", p.max_phi);
+        assert!(p.max_phi <= 1e-12, "friction {friction}, projection: max |Phi| {:e}", p.max_phi);
     }
 }
 
+/// On a case where the unstabilised drift is large (coarse step, 5 s), projection and Baumgarte
+/// must act: the unstabilised residual is above 1e-5, projection holds it below 1e-10,
+/// Baumgarte two orders of magnitude below the unstabilised one.
 #[test]
-fn projection_keeps_residuals_below_1e_10() {
+fn stabilisation_removes_a_large_drift() {
     let model = paper_4link::Model::default();
     let setup = paper_setup().unwrap();
-    for (name, stab) in
-        [("projection", Stabilization::Projection), ("baumgarte", Stabilization::Baumgarte { alpha: 20.0, beta: 20.0 })]
-    {
-        let settings = Settings { stabilization: stab, ..setup.settings };
-        let case = run_case(&model, &setup, settings, true);
-        case.outcome.unwrap();
+    let coarse = Settings { h: 1e-3, t_end: 5.0, ..setup.settings };
+    let max_phi = |stabilization: Stabilization| {
+        let case = run_case(&model, &setup, Settings { stabilization, ..coarse }, true);
+        case.outcome.unwrap_or_else(|e| panic!("{stabilization:?}: {e}"));
         let s = case.recorder.summary();
-        eprintln!("{name}: max |Phi| {:.2e}, max |dPhi/dt| {:.2e}", s.max_phi, s.max_phi_dot);
-        if stab == Stabilization::Projection {
-            assert!(s.max_phi < 1e-10 && s.max_phi_dot < 1e-10, "{name}: {} {}", s.max_phi, s.max_phi_dot);
-        } else {
-            assert!(s.max_phi < 1e-9, "{name}: {}", s.max_phi);
-        }
-    }
+        eprintln!("{stabilization:?}: max |Phi| {:.3e}, max |dPhi/dt| {:.3e}", s.max_phi, s.max_phi_dot);
+        (s.max_phi, s.max_phi_dot)
+    };
+    let (none, _) = max_phi(Stabilization::None);
+    let (projected, projected_dot) = max_phi(Stabilization::Projection);
+    let (baumgarte, _) = max_phi(Stabilization::Baumgarte { alpha: 20.0, beta: 20.0 });
+    assert!(none > 1e-5, "the unstabilised drift is too small to test anything: {none:e}");
+    assert!(projected < 1e-10 && projected_dot < 1e-10, "projection: {projected:e} {projected_dot:e}");
+    assert!(baumgarte < 1e-2 * none, "Baumgarte {baumgarte:e} vs unstabilised {none:e}");
 }
 
 /// Both forms from one state, with the given problem.
@@ -301,4 +331,37 @@ fn numeric_path_run_matches_generated_run() {
     let d = rel_diff(&a.q, &b.q).max(rel_diff(&a.qd, &b.qd));
     eprintln!("generated vs numeric run, q and qd at 0.1 s: {d:.2e}");
     assert!(d < 1e-9, "{a:?} vs {b:?}");
+}
+
+/// A viscous damper `Q_2 = -c psi2_dot` on `psi2`, a dependent coordinate of `paper_4link`, can act
+/// only through `D'` in eq. (12). The constraints are scleronomic, so the constraint forces do no
+/// work and the power balance is `dE/dt = -c psi2_dot^2`: the energy lost over the run must equal
+/// the damper's dissipation, which it would not if the damper were dropped (no loss) or counted
+/// twice (as the printed `qd_j dQ_j/dqd_i` term would).
+#[test]
+fn damper_on_a_dependent_coordinate_dissipates_through_d_transpose() {
+    let model = paper_4link::Model::default();
+    let c = 0.5;
+    let mut drives = [Drive::None; 4];
+    drives[1] = Drive::Spring { stiffness: 0.0, damping: c, target: Profile::Constant(0.0) };
+    let problem = Problem { model: &model, drives, friction: None, extra: () };
+    let mut rec = VecRecorder::default();
+    let settings = Settings { h: 1e-4, t_end: 1.0, ..Settings::default() };
+    Simulation::new(settings).run(&problem, moving_start(&model), &mut rec).unwrap();
+    let e = |x: &gpme::runtime::Sample<4, 2>| x.kinetic_energy + x.potential_energy;
+    let s = &rec.samples;
+    // Trapezoidal rule on -c psi2_dot^2, computed here from the recorded velocities only.
+    let mut dissipated = 0.0;
+    for w in s.windows(2) {
+        dissipated += 0.5 * c * (w[0].qd[1].powi(2) + w[1].qd[1].powi(2)) * (w[1].t - w[0].t);
+    }
+    let lost = e(&s[0]) - e(&s[s.len() - 1]);
+    eprintln!("damper on psi2: energy lost {lost:.9} J, dissipated {dissipated:.9} J, E0 {:.6} J", e(&s[0]));
+    assert!(dissipated > 0.05 * s[0].kinetic_energy, "the damper hardly acted: {dissipated} J");
+    assert!((lost - dissipated).abs() < 1e-6 * dissipated, "lost {lost} J, dissipated {dissipated} J");
+    // And at every sample, the applied power is the damper's alone.
+    for x in s {
+        let power: f64 = (0..4).map(|j| x.applied[j] * x.qd[j]).sum();
+        assert!((power + c * x.qd[1] * x.qd[1]).abs() < 1e-12 * (1.0 + power.abs()));
+    }
 }

@@ -86,8 +86,9 @@ impl<const N: usize> core::fmt::Display for SimError<N> {
                 at(f, *t, *stage_t)?;
                 write!(
                     f,
-                    "the friction loop stopped at its cap of {iterations} iterations with relative change {change:.3e} in the normal forces, which {} over the last {FRICTION_TREND_WINDOW} iterations",
-                    if *grew { "grew (the iteration diverged or oscillated)" } else { "did not grow (converging too slowly for the cap)" }
+                    "the friction loop stopped at its cap of {iterations} iterations with relative change {change:.3e} in the normal forces, which {} over the last {FRICTION_TREND_WINDOW} iterations ({})",
+                    if *grew { "grew" } else { "did not grow" },
+                    if *grew { "the iteration diverged or oscillated" } else { "converging too slowly for the cap" }
                 )
             }
             SimError::ConstraintsNotSatisfied { t, stage_t, residual, .. } => {
