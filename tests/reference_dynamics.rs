@@ -249,8 +249,10 @@ fn step_target_with_friction_ends_in_a_friction_error_not_nan() {
     // README: "ends in a FrictionNotConverged error at 11.65 ms" (the stage; the step began at t).
     assert!((11.0e-3..=12.5e-3).contains(&stage_t), "stage_t = {stage_t}");
     assert_eq!(iterations, setup.settings.friction_max_iterations);
-    assert!(change > setup.settings.friction_tolerance && change.is_finite(), "change {change}");
     eprintln!("step target: t = {t}, stage_t = {stage_t}, change {change:.3e}, grew {grew}");
+    // Observed divergence: the normal forces change by 240 % per iteration at the cap, and more
+    // than 10 iterations before.
+    assert!(change > 1.0 && change.is_finite() && grew, "change {change}, grew {grew}");
     // `last` is the state at `t`, and the recorder's last sample is that state.
     assert_eq!(last.t, t);
     assert!(last.q.iter().chain(&last.qd).chain(&last.z).all(|x| x.is_finite()));
@@ -266,6 +268,25 @@ fn step_target_with_friction_ends_in_a_friction_error_not_nan() {
     // 15.7 kNm at t = 0: the spring's torque on psi3 when the target jumps to 90 deg.
     let t0 = case.recorder.samples[0].applied[2];
     assert!((t0 - 1e4 * std::f64::consts::FRAC_PI_2).abs() < 1e-9, "{t0}");
+}
+
+/// A cap the paper's run needs more than (it takes up to 7 iterations) stops a loop that is still
+/// converging: the error says the change did not grow, and the message says so.
+#[test]
+fn a_friction_cap_reached_while_converging_is_reported_as_slow_not_divergent() {
+    let model = paper_4link::Model::default();
+    let setup = paper_setup().unwrap();
+    let settings = Settings { friction_max_iterations: 3, ..setup.settings };
+    let case = run_case(&model, &setup, settings, true);
+    let err = case.outcome.unwrap_err();
+    eprintln!("cap 3: {err}");
+    let SimError::FrictionNotConverged { iterations, change, grew, t, stage_t, .. } = err else {
+        panic!("unexpected error {err}");
+    };
+    assert_eq!(iterations, 3);
+    assert!(!grew && change > settings.friction_tolerance, "change {change}, grew {grew}");
+    assert!(t <= stage_t);
+    assert!(err.to_string().contains("did not grow over the last 2 iterations"), "{err}");
 }
 
 gpme::gpme_model! {

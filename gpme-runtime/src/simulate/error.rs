@@ -28,8 +28,9 @@ pub enum SimError<const N: usize> {
     NonFinite { t: f64, stage_t: f64, last: State<N> },
     /// The friction loop reached its iteration cap. `change` is the relative change of the
     /// normal forces at the last iteration; `grew` says whether it was larger than
-    /// [`FRICTION_TREND_WINDOW`] iterations earlier (observed divergence or oscillation) or not
-    /// (a loop still converging, too slowly for the cap).
+    /// [`FRICTION_TREND_WINDOW`] iterations earlier (at the first iteration, when there were
+    /// fewer): observed divergence or oscillation, or else a loop still converging, too slowly
+    /// for the cap.
     FrictionNotConverged { t: f64, stage_t: f64, iterations: usize, change: f64, grew: bool, last: State<N> },
     /// Newton on the dependent coordinates did not reach the tolerance (initial conditions or
     /// projection): `residual` is the last max |Phi|.
@@ -86,8 +87,9 @@ impl<const N: usize> core::fmt::Display for SimError<N> {
                 at(f, *t, *stage_t)?;
                 write!(
                     f,
-                    "the friction loop stopped at its cap of {iterations} iterations with relative change {change:.3e} in the normal forces, which {} over the last {FRICTION_TREND_WINDOW} iterations ({})",
+                    "the friction loop stopped at its cap of {iterations} iterations with relative change {change:.3e} in the normal forces, which {} over the last {} iterations ({})",
                     if *grew { "grew" } else { "did not grow" },
+                    FRICTION_TREND_WINDOW.min(iterations.saturating_sub(1)),
                     if *grew { "the iteration diverged or oscillated" } else { "converging too slowly for the cap" }
                 )
             }
