@@ -22,7 +22,9 @@
 //! of the GPME: for first-order constraints they are Maggi's projected Lagrange equations, in
 //! which the applied forces enter only as `Q`. Kept, it would count a viscous force twice (a
 //! damper `Q = -c qd` would add `-c qd` again and decay at `2c/m`); so only `Q` is used here, and
-//! a regression test checks that a one-joint damper decays at `c/m`.
+//! regression tests check that a one-joint damper decays at `c/m` and that a damper on a
+//! dependent coordinate of `paper_4link`, which acts only through `D'`, dissipates exactly its
+//! power `c qd^2` (`tests/reference_dynamics.rs`).
 
 use crate::linalg::{Lu, Singular};
 use crate::Terms;

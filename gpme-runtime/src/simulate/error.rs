@@ -17,7 +17,8 @@ pub const FRICTION_TREND_WINDOW: usize = 10;
 /// reported as a result. When `stage_t > t` the recorder's last sample is the one at `t`; when
 /// the first stage failed (`stage_t == t`) no sample could be built at `t` and the recorder ends
 /// one step earlier. [`Simulation::evaluate`](super::Simulation::evaluate) on its own reports the
-/// state it was given, with `t == stage_t`.
+/// state it was given, with `t == stage_t`; [`consistent_initial_state`](super::consistent_initial_state)
+/// reports the guess it was given.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum SimError<const N: usize> {

@@ -21,7 +21,7 @@ mod rhs;
 mod rk4;
 mod stabilize;
 
-pub use error::SimError;
+pub use error::{SimError, FRICTION_TREND_WINDOW};
 pub use problem::{Form, Problem, Settings, Stabilization};
 pub use rk4::Simulation;
 pub use stabilize::{consistent_initial_state, project};
