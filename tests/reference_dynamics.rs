@@ -66,6 +66,10 @@ fn rk4_converges_with_order_four() {
     assert!((ratio - 16.0).abs() <= 3.0, "error ratio {ratio}");
 }
 
+/// With `sigma0 = sigma1 = sigma2 = 0`, eq. (7) gives `mu = 0` whatever the bristle does, so the
+/// motion is the frictionless one exactly; but LuGre still runs: eq. (6) reduces to
+/// `zdot = qd`, so `z(t) = q(t) - q(0)`, and the friction loop still computes every joint's
+/// normal force, which must be Newton-Euler's at the frictionless motion.
 #[test]
 fn lugre_with_zero_sigmas_gives_the_frictionless_trajectory_exactly() {
     let model = paper_4link::Model::default();
@@ -79,52 +83,109 @@ fn lugre_with_zero_sigmas_gives_the_frictionless_trajectory_exactly() {
     let b = run_case(&model, &setup, settings, false);
     assert!(a.outcome.is_ok() && b.outcome.is_ok());
     assert_eq!(a.recorder.samples.len(), b.recorder.samples.len());
+    let q0 = a.recorder.samples[0].q;
+    let mut travelled = 0.0f64;
     for (x, y) in a.recorder.samples.iter().zip(&b.recorder.samples) {
         assert_eq!((x.q, x.qd, x.qdd), (y.q, y.qd, y.qdd), "t = {}", x.t);
         assert!(x.friction.iter().all(|f| *f == 0.0));
+        assert!(x.friction_iterations >= 1, "t = {}: the friction loop did not run", x.t);
+        for j in 0..4 {
+            // RK4 integrates zdot = qd with the same weights as qd, so this holds to round-off.
+            assert!(
+                (x.z[j] - (x.q[j] - q0[j])).abs() < 1e-12,
+                "t = {}: z{j} {} vs q - q0 {}",
+                x.t,
+                x.z[j],
+                x.q[j] - q0[j]
+            );
+            assert_eq!(x.zdot[j], x.qd[j]);
+        }
+        let mut w = [gpme::runtime::Wrench::default(); 4];
+        model.joint_wrenches(&y.q, &y.qd, &y.qdd, &mut w);
+        for j in 0..4 {
+            let fn_ne = w[j].normal_force();
+            assert!(
+                (x.normal_force[j] - fn_ne).abs() <= 1e-8 * (1.0 + fn_ne),
+                "t = {}: f_n{j} {} vs {fn_ne}",
+                x.t,
+                x.normal_force[j]
+            );
+        }
+        travelled = travelled.max(x.z.iter().fold(0.0f64, |m, z| m.max(z.abs())));
     }
+    assert!(travelled > 0.1, "the bristles never moved: {travelled}");
 }
 
+/// `x` within a factor `f` of the README's figure `quoted`.
+fn within_factor(x: f64, quoted: f64, f: f64) -> bool {
+    x >= quoted / f && x <= quoted * f
+}
+
+/// The README's reference-dynamics figures, each in a window around the quoted value:
+/// "Largest |Phi|: 4.3e-11 without friction and 1.8e-11 with it, unstabilised; 1e-12 with
+/// projection", "At most 7 friction iterations per stage", "Halving h changes q(1 s) by 1.6e-8
+/// without friction and 5.3e-8 with it".
 #[test]
-fn paper_study_runs_both_cases_with_small_residuals_and_converges_in_h() {
+fn paper_study_reproduces_the_readme_figures() {
     let model = paper_4link::Model::default();
     let setup = paper_setup().unwrap();
-    for friction in [false, true] {
+    for (friction, phi_quoted, halving_quoted) in [(false, 4.3e-11, 1.6e-8), (true, 1.8e-11, 5.3e-8)] {
         let case = run_case(&model, &setup, setup.settings, friction);
         let end = case.outcome.unwrap_or_else(|e| panic!("friction {friction}: {e}"));
-        assert!((end.t - 1.0).abs() < 1e-12);
+        assert_eq!(end.t, 1.0);
         let s = case.recorder.summary();
         eprintln!(
-            "friction {friction}: max |Phi| {:.2e}, max |dPhi/dt| {:.2e}, friction iterations <= {}, energy balance error {:.2e} J of work {:.2} J",
+            "friction {friction}: max |Phi| {:.3e}, max |dPhi/dt| {:.3e}, friction iterations <= {}, energy balance error {:.2e} J of work {:.2} J",
             s.max_phi, s.max_phi_dot, case.max_friction_iterations, s.energy_balance_error, s.work
         );
-        assert!(s.max_phi < 1e-9 && s.max_phi_dot < 1e-8, "unstabilised residuals {} {}", s.max_phi, s.max_phi_dot);
+        // Residuals near round-off: a factor-2 window.
+        assert!(within_factor(s.max_phi, phi_quoted, 2.0), "friction {friction}: max |Phi| {:e}", s.max_phi);
+        assert!(s.max_phi_dot < 1e-9, "friction {friction}: max |dPhi/dt| {:e}", s.max_phi_dot);
+        if friction {
+            let n = case.max_friction_iterations;
+            assert!((2..=7).contains(&n), "{n} friction iterations per stage");
+        } else {
+            assert_eq!(case.max_friction_iterations, 0);
+        }
         let half = run_case(&model, &setup, Settings { h: setup.settings.h / 2.0, ..setup.settings }, friction);
         let end_half = half.outcome.unwrap();
         let change = end.q.iter().zip(&end_half.q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-        eprintln!("friction {friction}: halving h changes q(1 s) by {change:.2e}");
-        assert!(change < 1e-7, "halving h changed q(1 s) by {change:e}");
+        eprintln!("friction {friction}: halving h changes q(1 s) by {change:.3e}");
+        // Truncation error, not round-off: a 10 % window.
+        assert!(
+            within_factor(change, halving_quoted, 1.1),
+            "friction {friction}: halving h changed q(1 s) by {change:e}"
+        );
+        let projected =
+            run_case(&model, &setup, Settings { stabilization: Stabilization::Projection, ..setup.settings }, friction);
+        projected.outcome.unwrap();
+        let p = projected.recorder.summary();
+        eprintln!("friction {friction}, projection: max |Phi| {:.3e}", p.max_phi);
+        assert!(p.max_phi <= 1e-12, "friction {friction}, projection: max |Phi| {:e}", p.max_phi);
     }
 }
 
+/// On a case where the unstabilised drift is large (coarse step, 5 s), projection and Baumgarte
+/// must act: the unstabilised residual is above 1e-5, projection holds it below 1e-10,
+/// Baumgarte two orders of magnitude below the unstabilised one.
 #[test]
-fn projection_keeps_residuals_below_1e_10() {
+fn stabilisation_removes_a_large_drift() {
     let model = paper_4link::Model::default();
     let setup = paper_setup().unwrap();
-    for (name, stab) in
-        [("projection", Stabilization::Projection), ("baumgarte", Stabilization::Baumgarte { alpha: 20.0, beta: 20.0 })]
-    {
-        let settings = Settings { stabilization: stab, ..setup.settings };
-        let case = run_case(&model, &setup, settings, true);
-        case.outcome.unwrap();
+    let coarse = Settings { h: 1e-3, t_end: 5.0, ..setup.settings };
+    let max_phi = |stabilization: Stabilization| {
+        let case = run_case(&model, &setup, Settings { stabilization, ..coarse }, true);
+        case.outcome.unwrap_or_else(|e| panic!("{stabilization:?}: {e}"));
         let s = case.recorder.summary();
-        eprintln!("{name}: max |Phi| {:.2e}, max |dPhi/dt| {:.2e}", s.max_phi, s.max_phi_dot);
-        if stab == Stabilization::Projection {
-            assert!(s.max_phi < 1e-10 && s.max_phi_dot < 1e-10, "{name}: {} {}", s.max_phi, s.max_phi_dot);
-        } else {
-            assert!(s.max_phi < 1e-9, "{name}: {}", s.max_phi);
-        }
-    }
+        eprintln!("{stabilization:?}: max |Phi| {:.3e}, max |dPhi/dt| {:.3e}", s.max_phi, s.max_phi_dot);
+        (s.max_phi, s.max_phi_dot)
+    };
+    let (none, _) = max_phi(Stabilization::None);
+    let (projected, projected_dot) = max_phi(Stabilization::Projection);
+    let (baumgarte, _) = max_phi(Stabilization::Baumgarte { alpha: 20.0, beta: 20.0 });
+    assert!(none > 1e-5, "the unstabilised drift is too small to test anything: {none:e}");
+    assert!(projected < 1e-10 && projected_dot < 1e-10, "projection: {projected:e} {projected_dot:e}");
+    assert!(baumgarte < 1e-2 * none, "Baumgarte {baumgarte:e} vs unstabilised {none:e}");
 }
 
 /// Both forms from one state, with the given problem.
@@ -174,22 +235,58 @@ fn step_target_with_friction_ends_in_a_friction_error_not_nan() {
     if let Drive::Spring { target, .. } = &mut setup.drives[2] {
         *target = Profile::Step { from: 0.0, to: std::f64::consts::FRAC_PI_2, at: 0.0 };
     }
+    let h = setup.settings.h;
     let case = run_case(&model, &setup, setup.settings, true);
     let err = case.outcome.unwrap_err();
     eprintln!("step target: {err}");
-    match err {
-        SimError::FrictionNotConverged { t, last, .. } | SimError::NonFinite { t, last } => {
-            assert!(t > 0.0 && t < 0.1, "stopped at {t}");
-            assert!(last.q.iter().chain(&last.qd).all(|x| x.is_finite()));
-            assert!(matches!(err, SimError::FrictionNotConverged { .. }), "{err}");
-        }
-        other => panic!("unexpected error {other}"),
-    }
-    assert!(!case.recorder.samples.is_empty());
+    let SimError::FrictionNotConverged { t, stage_t, last, iterations, change, grew } = err else {
+        panic!("unexpected error {err}");
+    };
+    // `t` is the last completed step: a whole number of steps, not an RK4 stage.
+    let k = (t / h).round();
+    assert!(k >= 1.0 && (t - k * h).abs() <= 1e-12 * t, "t = {t} is not a multiple of h");
+    assert!(t <= stage_t && stage_t <= t + h * (1.0 + 1e-12), "t = {t}, stage_t = {stage_t}");
+    // README: "ends in a FrictionNotConverged error at 11.65 ms" (the stage; the step began at t).
+    assert!((11.0e-3..=12.5e-3).contains(&stage_t), "stage_t = {stage_t}");
+    assert_eq!(iterations, setup.settings.friction_max_iterations);
+    eprintln!("step target: t = {t}, stage_t = {stage_t}, change {change:.3e}, grew {grew}");
+    // Observed divergence: the normal forces change by 240 % per iteration at the cap, and more
+    // than 10 iterations before.
+    assert!(change > 1.0 && change.is_finite() && grew, "change {change}, grew {grew}");
+    // `last` is the state at `t`, and the recorder's last sample is that state.
+    assert_eq!(last.t, t);
+    assert!(last.q.iter().chain(&last.qd).chain(&last.z).all(|x| x.is_finite()));
+    let end = case.recorder.samples.last().unwrap();
+    assert!(stage_t > t, "the first stage failed: no sample at t");
+    assert_eq!((end.t, end.q, end.qd, end.z), (last.t, last.q, last.qd, last.z));
+    assert_eq!(case.recorder.samples.len(), k as usize + 1);
     assert!(case.recorder.samples.iter().all(|s| s.q.iter().chain(&s.qd).chain(&s.qdd).all(|x| x.is_finite())));
+    // The message is one line and states what was observed, not a claim about existence.
+    let text = err.to_string();
+    assert!(!text.contains('\n') && text.contains(&format!("{iterations} iterations")), "{text}");
+    assert!(!text.contains("no motion"), "{text}");
     // 15.7 kNm at t = 0: the spring's torque on psi3 when the target jumps to 90 deg.
     let t0 = case.recorder.samples[0].applied[2];
     assert!((t0 - 1e4 * std::f64::consts::FRAC_PI_2).abs() < 1e-9, "{t0}");
+}
+
+/// A cap the paper's run needs more than (it takes up to 7 iterations) stops a loop that is still
+/// converging: the error says the change did not grow, and the message says so.
+#[test]
+fn a_friction_cap_reached_while_converging_is_reported_as_slow_not_divergent() {
+    let model = paper_4link::Model::default();
+    let setup = paper_setup().unwrap();
+    let settings = Settings { friction_max_iterations: 3, ..setup.settings };
+    let case = run_case(&model, &setup, settings, true);
+    let err = case.outcome.unwrap_err();
+    eprintln!("cap 3: {err}");
+    let SimError::FrictionNotConverged { iterations, change, grew, t, stage_t, .. } = err else {
+        panic!("unexpected error {err}");
+    };
+    assert_eq!(iterations, 3);
+    assert!(!grew && change > settings.friction_tolerance, "change {change}, grew {grew}");
+    assert!(t <= stage_t);
+    assert!(err.to_string().contains("did not grow over the last 2 iterations"), "{err}");
 }
 
 gpme::gpme_model! {
@@ -255,4 +352,37 @@ fn numeric_path_run_matches_generated_run() {
     let d = rel_diff(&a.q, &b.q).max(rel_diff(&a.qd, &b.qd));
     eprintln!("generated vs numeric run, q and qd at 0.1 s: {d:.2e}");
     assert!(d < 1e-9, "{a:?} vs {b:?}");
+}
+
+/// A viscous damper `Q_2 = -c psi2_dot` on `psi2`, a dependent coordinate of `paper_4link`, can act
+/// only through `D'` in eq. (12). The constraints are scleronomic, so the constraint forces do no
+/// work and the power balance is `dE/dt = -c psi2_dot^2`: the energy lost over the run must equal
+/// the damper's dissipation, which it would not if the damper were dropped (no loss) or counted
+/// twice (as the printed `qd_j dQ_j/dqd_i` term would).
+#[test]
+fn damper_on_a_dependent_coordinate_dissipates_through_d_transpose() {
+    let model = paper_4link::Model::default();
+    let c = 0.5;
+    let mut drives = [Drive::None; 4];
+    drives[1] = Drive::Spring { stiffness: 0.0, damping: c, target: Profile::Constant(0.0) };
+    let problem = Problem { model: &model, drives, friction: None, extra: () };
+    let mut rec = VecRecorder::default();
+    let settings = Settings { h: 1e-4, t_end: 1.0, ..Settings::default() };
+    Simulation::new(settings).run(&problem, moving_start(&model), &mut rec).unwrap();
+    let e = |x: &gpme::runtime::Sample<4, 2>| x.kinetic_energy + x.potential_energy;
+    let s = &rec.samples;
+    // Trapezoidal rule on -c psi2_dot^2, computed here from the recorded velocities only.
+    let mut dissipated = 0.0;
+    for w in s.windows(2) {
+        dissipated += 0.5 * c * (w[0].qd[1].powi(2) + w[1].qd[1].powi(2)) * (w[1].t - w[0].t);
+    }
+    let lost = e(&s[0]) - e(&s[s.len() - 1]);
+    eprintln!("damper on psi2: energy lost {lost:.9} J, dissipated {dissipated:.9} J, E0 {:.6} J", e(&s[0]));
+    assert!(dissipated > 0.05 * s[0].kinetic_energy, "the damper hardly acted: {dissipated} J");
+    assert!((lost - dissipated).abs() < 1e-6 * dissipated, "lost {lost} J, dissipated {dissipated} J");
+    // And at every sample, the applied power is the damper's alone.
+    for x in s {
+        let power: f64 = (0..4).map(|j| x.applied[j] * x.qd[j]).sum();
+        assert!((power + c * x.qd[1] * x.qd[1]).abs() < 1e-12 * (1.0 + power.abs()));
+    }
 }
