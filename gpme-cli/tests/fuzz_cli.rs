@@ -165,7 +165,7 @@ fn random_flag_lists_exit_0_1_or_2_and_leave_all_or_nothing() {
     ];
     let mut rng = Rng::new(7);
     for _ in 0..100 {
-        let command = if rng.next_u64() % 3 == 0 { "check" } else { "simulate" };
+        let command = if rng.next_u64().is_multiple_of(3) { "check" } else { "simulate" };
         let mut args = vec![command.to_string(), "paper_4link".to_string(), "--t-end".into(), "0.004".into()];
         for _ in 0..rng.next_u64() % 5 {
             let (flag, values) = pool[(rng.next_u64() % pool.len() as u64) as usize];
