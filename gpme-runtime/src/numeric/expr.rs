@@ -35,10 +35,34 @@ impl fmt::Display for ParseError {
 
 impl std::error::Error for ParseError {}
 
+/// The deepest expression tree accepted: parsing, evaluation and differentiation recurse over
+/// the tree, so a bound keeps every input far from the stack's end.
+pub const MAX_DEPTH: usize = 200;
+
 struct Parser<'a, 'b> {
     s: &'a [u8],
     i: usize,
     resolve: &'b dyn Fn(&str) -> Option<Result<usize, f64>>,
+    /// Open parentheses, unary minuses and calls around the current position.
+    nesting: usize,
+}
+
+/// The depth of `root`, counted without recursion.
+fn depth(root: &Node) -> usize {
+    let mut stack = vec![(root, 1)];
+    let mut deepest = 0;
+    while let Some((n, d)) = stack.pop() {
+        deepest = deepest.max(d);
+        match n {
+            Node::Num(_) | Node::Var(_) => {}
+            Node::Neg(x) | Node::Pow(x, _) | Node::Call(_, x) => stack.push((x, d + 1)),
+            Node::Bin(_, l, r) => {
+                stack.push((l, d + 1));
+                stack.push((r, d + 1));
+            }
+        }
+    }
+    deepest
 }
 
 impl Parser<'_, '_> {
@@ -55,21 +79,28 @@ impl Parser<'_, '_> {
         Err(ParseError { at: self.i, message: m.into() })
     }
     fn expr(&mut self) -> Result<Node, ParseError> {
+        let outer = self.nesting;
         let mut l = self.term()?;
         while let Some(c @ (b'+' | b'-')) = self.peek() {
             self.i += 1;
+            // Each operator of a chain deepens the tree by one, like a parenthesis.
+            self.enter()?;
             let r = self.term()?;
             l = Node::Bin(c as char, Box::new(l), Box::new(r));
         }
+        self.nesting = outer;
         Ok(l)
     }
     fn term(&mut self) -> Result<Node, ParseError> {
+        let outer = self.nesting;
         let mut l = self.power()?;
         while let Some(c @ (b'*' | b'/')) = self.peek() {
             self.i += 1;
+            self.enter()?;
             let r = self.power()?;
             l = Node::Bin(c as char, Box::new(l), Box::new(r));
         }
+        self.nesting = outer;
         Ok(l)
     }
     fn power(&mut self) -> Result<Node, ParseError> {
@@ -93,6 +124,22 @@ impl Parser<'_, '_> {
         Ok(b)
     }
     fn primary(&mut self) -> Result<Node, ParseError> {
+        if !matches!(self.peek(), Some(b'-' | b'(')) {
+            return self.nested();
+        }
+        self.enter()?;
+        let node = self.nested();
+        self.nesting -= 1;
+        node
+    }
+    fn enter(&mut self) -> Result<(), ParseError> {
+        self.nesting += 1;
+        if self.nesting > MAX_DEPTH {
+            return self.err(format!("the expression is nested deeper than {MAX_DEPTH} levels: split it"));
+        }
+        Ok(())
+    }
+    fn nested(&mut self) -> Result<Node, ParseError> {
         match self.peek() {
             Some(b'-') => {
                 self.i += 1;
@@ -131,7 +178,9 @@ impl Parser<'_, '_> {
                         return Err(ParseError { at: start, message: format!("unsupported function `{name}`") });
                     }
                     self.i += 1;
+                    self.enter()?;
                     let a = self.expr()?;
+                    self.nesting -= 1;
                     if self.peek() != Some(b')') {
                         return self.err("expected `)`");
                     }
@@ -199,10 +248,16 @@ impl Expr {
         vars: usize,
         resolve: &dyn Fn(&str) -> Option<Result<usize, f64>>,
     ) -> Result<Expr, ParseError> {
-        let mut p = Parser { s: text.as_bytes(), i: 0, resolve };
+        let mut p = Parser { s: text.as_bytes(), i: 0, resolve, nesting: 0 };
         let root = p.expr()?;
         if p.peek().is_some() {
             return p.err("unexpected text after the expression");
+        }
+        if depth(&root) > MAX_DEPTH {
+            return Err(ParseError {
+                at: 0,
+                message: format!("the expression is nested deeper than {MAX_DEPTH} levels: split it"),
+            });
         }
         Ok(Expr { root, vars })
     }
@@ -286,6 +341,23 @@ impl Expr {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn deep_expressions_are_refused_not_a_stack_overflow() {
+        let none = |_: &str| None;
+        let x = |n: &str| (n == "x").then_some(Ok(0));
+        for text in [
+            format!("{}x{}", "(".repeat(100_000), ")".repeat(100_000)),
+            format!("{}x", "-".repeat(100_000)),
+            format!("{}x{}", "sin(".repeat(100_000), ")".repeat(100_000)),
+            vec!["x"; 100_000].join(" + "),
+        ] {
+            let e = Expr::parse(&text, 1, &x).unwrap_err();
+            assert!(e.message.contains("nested deeper than 200"), "{}", e.message);
+        }
+        let ok = format!("{}1{}", "(".repeat(150), ")".repeat(150));
+        assert!(Expr::parse(&ok, 0, &none).is_ok());
+    }
+
     use super::*;
 
     #[test]
