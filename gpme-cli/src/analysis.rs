@@ -143,11 +143,17 @@ fn fft(re: &mut [f64], im: &mut [f64]) {
 /// The single-sided amplitude spectrum of `x` sampled every `dt` (Hann window, zero-padded to a
 /// power of two): `(frequencies in Hz, amplitudes in the unit of x)`.
 pub fn spectrum(x: &[f64], dt: f64) -> (Vec<f64>, Vec<f64>) {
+    spectrum_padded(x, dt, x.len().next_power_of_two())
+}
+
+/// [`spectrum`] zero-padded to `size` (rounded up to a power of two, at least the length):
+/// finer bins, the same resolution.
+pub fn spectrum_padded(x: &[f64], dt: f64, size: usize) -> (Vec<f64>, Vec<f64>) {
     let n = x.len();
     if n < 4 {
         return (vec![], vec![]);
     }
-    let size = n.next_power_of_two();
+    let size = size.max(n).next_power_of_two();
     let mut re = vec![0.0; size];
     let mut im = vec![0.0; size];
     let mut wsum = 0.0;
@@ -163,6 +169,28 @@ pub fn spectrum(x: &[f64], dt: f64) -> (Vec<f64>, Vec<f64>) {
     (freq, amp)
 }
 
+/// Fewest cycles of the dominant frequency a window must hold for its spectral peak to count.
+pub const MIN_CYCLES: f64 = 3.0;
+
+/// The dominant frequency of an amplitude spectrum `(freq, amp)` of a window `duration` long,
+/// counting only bins at or above `min_frequency` (never DC): the largest in-band bin, refined
+/// by parabolic interpolation over that bin and its two neighbours. `None` when the peak is not
+/// resolved: it sits on the band's first or last bin (a neighbour would be excluded), or the
+/// window holds fewer than [`MIN_CYCLES`] cycles of it. The result always lies between the
+/// neighbours' frequencies, so it is in the band.
+pub fn spectral_peak(freq: &[f64], amp: &[f64], min_frequency: f64, duration: f64) -> Option<f64> {
+    let first = freq.iter().position(|&f| f > 0.0 && f >= min_frequency)?;
+    let k = (first..amp.len()).max_by(|&a, &b| amp[a].total_cmp(&amp[b]))?;
+    if k == first || k + 1 >= amp.len() || amp[k] <= 0.0 {
+        return None;
+    }
+    let (a, b, c) = (amp[k - 1], amp[k], amp[k + 1]);
+    let den = a - 2.0 * b + c;
+    let shift = if den < 0.0 { (0.5 * (a - c) / den).clamp(-0.5, 0.5) } else { 0.0 };
+    let frequency = freq[k] + shift * (freq[k + 1] - freq[k]);
+    (frequency * duration >= MIN_CYCLES).then_some(frequency)
+}
+
 /// The oscillation of one coordinate after the transient.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Vibration {
@@ -171,7 +199,7 @@ pub struct Vibration {
     pub from: f64,
     /// Oscillations slower than this (Hz) count as the task's motion, not as vibration.
     pub min_frequency: f64,
-    /// Dominant frequency of the oscillation (Hz), from the spectrum's peak.
+    /// Dominant frequency of the oscillation (Hz), from the spectrum's peak ([`spectral_peak`]).
     pub frequency: f64,
     /// Half the peak-to-peak excursion of the oscillation.
     pub amplitude: f64,
@@ -221,22 +249,14 @@ pub fn oscillation(tr: &Trajectory, j: usize, from: f64, min_frequency: f64) -> 
 
 /// Vibration of coordinate `j` for `t >= from`: its oscillation above `min_frequency` (Hz),
 /// the slower motion of the task removed by a local quadratic trend half a period of
-/// `min_frequency` wide.
+/// `min_frequency` wide. `None` when the window is too short to resolve an oscillation (see
+/// [`spectral_peak`]).
 pub fn vibration(tr: &Trajectory, j: usize, from: f64, min_frequency: f64) -> Option<Vibration> {
     let (t, d) = oscillation(tr, j, from, min_frequency)?;
     let d = &d[..];
     let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
     let (freq, amp) = spectrum(d, dt);
-    let k = (1..amp.len()).filter(|&k| freq[k] >= min_frequency).max_by(|&a, &b| amp[a].total_cmp(&amp[b]))?;
-    // Parabolic interpolation of the peak bin.
-    let frequency = if k + 1 < amp.len() {
-        let (a, b, c) = (amp[k - 1], amp[k], amp[k + 1]);
-        let den = a - 2.0 * b + c;
-        let shift = if den != 0.0 { 0.5 * (a - c) / den } else { 0.0 };
-        freq[k] + shift * (freq[1] - freq[0])
-    } else {
-        freq[k]
-    };
+    let frequency = spectral_peak(&freq, &amp, min_frequency, dt * (d.len() - 1) as f64)?;
     let (lo, hi) = d.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(*v), h.max(*v)));
     let peaks: Vec<f64> =
         (1..d.len() - 1).filter(|&i| d[i] > d[i - 1] && d[i] >= d[i + 1] && d[i] > 0.0).map(|i| d[i]).collect();
@@ -279,6 +299,36 @@ mod tests {
         assert!((v.frequency - f * (1.0 - zeta * zeta).sqrt()).abs() < 0.5, "{v:?}");
         assert!((v.damping_ratio.unwrap() - zeta).abs() < 0.003, "{v:?}");
         assert!((v.amplitude - 0.01).abs() < 0.002, "{v:?}");
+    }
+
+    #[test]
+    fn a_short_window_reports_no_vibration_rather_than_a_wrong_frequency() {
+        // 5 ms after a slow, curved motion (the issue's `--t-end 0.01`): the in-band bins hold
+        // only the leakage of the trend's remainder, and the old interpolation reached into the
+        // DC bin and reported a negative frequency.
+        for from in [0.0, 0.002, 0.005] {
+            let t: Vec<f64> = (0..=100).map(|i| i as f64 * 1e-4).collect();
+            let x: Vec<f64> = t.iter().map(|t| 0.5 * t * t * t * 1e4 + 2.0 * t).collect();
+            let tr = Trajectory { coordinates: vec!["x".into()], t, q: vec![x], ..Trajectory::default() };
+            if let Some(v) = vibration(&tr, 0, from, 10.0) {
+                let nyquist = 0.5 / 1e-4;
+                assert!(v.frequency >= 10.0 && v.frequency <= nyquist, "from {from}: {v:?}");
+                assert!(v.frequency * (0.01 - from) >= MIN_CYCLES, "from {from}: {v:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_peak_never_uses_an_excluded_bin() {
+        // A large DC bin next to the first in-band bin: interpolating over it moved the peak
+        // below zero.
+        let freq = [0.0, 312.5, 625.0, 937.5];
+        assert_eq!(spectral_peak(&freq, &[1.0, 0.4, 0.1, 0.0], 10.0, 0.1), None);
+        // An interior peak is refined between its neighbours.
+        let f = spectral_peak(&freq, &[1.0, 0.2, 0.5, 0.3], 10.0, 0.1).unwrap();
+        assert!(f > 312.5 && f < 937.5, "{f}");
+        // Too few cycles in the window.
+        assert_eq!(spectral_peak(&freq, &[1.0, 0.2, 0.5, 0.3], 10.0, 0.003), None);
     }
 
     #[test]
