@@ -1,7 +1,7 @@
 //! The `gpme` tool as a library: one module per command under [`commands`], and what they share:
 //! the model-file loader ([`model_file`]), the choice of a compiled model or a model file
 //! ([`select`]), the paper's study ([`study`]), runs with their sizes erased ([`trajectory`]),
-//! their analyses ([`analysis`], [`limits`]), and what is written ([`report`], [`output`],
+//! their analyses ([`analysis`], [`modes`], [`limits`]), and what is written ([`report`], [`output`],
 //! [`plots`]). `main.rs` only calls [`cli::main`].
 
 pub mod analysis;
@@ -9,6 +9,7 @@ pub mod cli;
 pub mod commands;
 pub mod limits;
 pub mod model_file;
+pub mod modes;
 pub mod names;
 pub mod output;
 pub mod plots;

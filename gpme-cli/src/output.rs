@@ -60,6 +60,11 @@ impl Study {
             crate::plots::vibration(&p, &cases, j, self.vibration_from, self.vibration_min_frequency, self.revolute[j])
                 .map_err(ToolError)?;
             files.push(p);
+            if self.cases.iter().any(|c| c.modes.is_some()) {
+                let p = fig(&format!("modes_{}.svg", self.cases[0].trajectory.coordinates[j]));
+                crate::plots::modes(&p, &self.cases, j, self.vibration_from).map_err(ToolError)?;
+                files.push(p);
+            }
         }
         let p = fig("torque_power.svg");
         crate::plots::torque_and_power(&p, &cases, &self.revolute).map_err(ToolError)?;

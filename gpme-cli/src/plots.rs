@@ -7,6 +7,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::analysis::{oscillation, spectrum};
+use crate::report::CaseResult;
 use crate::trajectory::Trajectory;
 
 /// The cases of a study as `(label, trajectory)`; colours follow the order.
@@ -271,5 +272,96 @@ pub fn torque_and_power(path: &Path, cases: &Cases, revolute: &[bool]) -> Result
         let lines: Vec<_> = cases.iter().map(|(l, c)| (l.to_string(), c.t.as_slice(), c.power[j].as_slice())).collect();
         panel(&areas[2 * j + 1], &format!("Power at {name}"), "t (s)", "power (W)", &lines)?;
     }
+    root.present().map_err(err)
+}
+
+/// Vibration as modes along the path, for coordinate `j`: per case the linearised natural
+/// frequency of each mode against t (line), the peak of the short-time spectrum of the run's
+/// oscillation (dots) and the FFT peak over the vibration window (dashed, from `from`); and the
+/// modes' damping ratios with the one measured from the decay (dashed).
+pub fn modes(path: &Path, cases: &[CaseResult], j: usize, from: f64) -> Result<()> {
+    let root = SVGBackend::new(path, (1120, 480)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let halves = root.split_evenly((1, 2));
+    let name = &cases[0].trajectory.coordinates[j];
+    let t_end = cases.iter().filter_map(|c| c.trajectory.t.last()).fold(0.0f64, |a, b| a.max(*b));
+    let vib = |c: &CaseResult| c.vibration.iter().find(|v| &v.coordinate == name).cloned();
+    fn stft<'c>(c: &'c CaseResult, name: &str) -> Option<&'c crate::modes::ShortTimePeaks> {
+        c.modes.as_ref().and_then(|m| m.short_time.iter().find(|s| s.coordinate == name))
+    }
+    let mut f_series: Vec<&[f64]> = vec![];
+    for c in cases {
+        f_series.extend(c.modes.iter().flat_map(|m| m.modes.iter().map(|m| m.frequency_hz.as_slice())));
+        f_series.extend(stft(c, name).map(|s| s.frequency_hz.as_slice()));
+    }
+    let peaks: Vec<f64> = cases.iter().filter_map(|c| vib(c).map(|v| v.frequency)).collect();
+    f_series.push(&peaks);
+    let (f0, f1) = range(&f_series);
+    let mut chart = ChartBuilder::on(&halves[0])
+        .caption(format!("Modal frequency along the path and the run's vibration of {name}"), ("sans-serif", 15))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..t_end.max(1e-9), f0..f1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("t (s)")
+        .y_desc("frequency (Hz)")
+        .light_line_style(WHITE.mix(0.0))
+        .draw()
+        .map_err(err)?;
+    for (i, c) in cases.iter().enumerate() {
+        let col = COLOURS[i % COLOURS.len()];
+        for m in c.modes.iter().flat_map(|m| &m.modes) {
+            let t = &c.modes.as_ref().expect("modes").t;
+            chart
+                .draw_series(LineSeries::new(strided(t, &m.frequency_hz), col.stroke_width(2)))
+                .map_err(err)?
+                .label(format!("{}: linearised mode ({} drive)", c.label, m.spring))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2)));
+        }
+        if let Some(s) = stft(c, name) {
+            chart
+                .draw_series(s.t.iter().zip(&s.frequency_hz).map(|(t, f)| Circle::new((*t, *f), 2, col.filled())))
+                .map_err(err)?
+                .label(format!("{}: short-time spectrum peak ({} s windows)", c.label, s.window_s))
+                .legend(move |(x, y)| Circle::new((x + 9, y), 3, col.filled()));
+        }
+        if let Some(v) = vib(c) {
+            let dashes =
+                DashedLineSeries::new(vec![(from, v.frequency), (t_end, v.frequency)], 6, 4, col.stroke_width(1));
+            chart
+                .draw_series(dashes)
+                .map_err(err)?
+                .label(format!("{}: FFT peak, t >= {from} s ({:.1} Hz)", c.label, v.frequency))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(1)));
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 11))
+        .draw()
+        .map_err(err)?;
+    let mut lines: Vec<(String, Vec<f64>, Vec<f64>)> = vec![];
+    for c in cases {
+        let Some(m) = &c.modes else { continue };
+        for mode in &m.modes {
+            lines.push((
+                format!("{}: linearised ({} drive)", c.label, mode.spring),
+                m.t.clone(),
+                mode.damping_ratio.clone(),
+            ));
+        }
+        if let Some(z) = vib(c).and_then(|v| v.damping_ratio) {
+            lines.push((format!("{}: from the decay, t >= {from} s ({z:.4})", c.label), vec![from, t_end], vec![z, z]));
+        }
+    }
+    let lines: Vec<(String, &[f64], &[f64])> =
+        lines.iter().map(|(l, t, z)| (l.clone(), t.as_slice(), z.as_slice())).collect();
+    panel(&halves[1], &format!("Damping ratio of the modes ({name})"), "t (s)", "damping ratio", &lines)?;
     root.present().map_err(err)
 }

@@ -6,6 +6,7 @@ use serde_json::{json, Value};
 
 use crate::analysis::{Feasibility, Vibration};
 use crate::limits::Violation;
+use crate::modes::Modes;
 use crate::trajectory::Trajectory;
 
 /// One case of a study, analysed.
@@ -17,6 +18,8 @@ pub struct CaseResult {
     pub trajectory: Trajectory,
     pub feasibility: Feasibility,
     pub vibration: Vec<Vibration>,
+    /// The linearised modes along the path (`None` without a spring drive).
+    pub modes: Option<Modes>,
     pub violations: Vec<Violation>,
     pub max_friction_iterations: usize,
     pub energy_balance_error: f64,
@@ -38,6 +41,19 @@ pub struct Study {
     pub vibration_from: f64,
     pub vibration_min_frequency: f64,
     pub notes: Vec<String>,
+}
+
+impl Study {
+    /// Why a case has no vibration figures for a coordinate.
+    pub fn no_vibration_note(&self) -> String {
+        format!(
+            "no vibration: the window t >= {} s is too short to resolve an oscillation above {} Hz \
+             (a peak needs {} cycles and a neighbour bin on either side)",
+            self.vibration_from,
+            self.vibration_min_frequency,
+            crate::analysis::MIN_CYCLES
+        )
+    }
 }
 
 fn fmt_opt(v: Option<f64>) -> String {
@@ -62,6 +78,9 @@ impl Study {
                     "energy_balance_error_J": c.energy_balance_error,
                     "feasibility": c.feasibility,
                     "vibration": c.vibration,
+                    "vibration_note": (c.vibration.len() < self.vibration_coordinates.len())
+                        .then(|| self.no_vibration_note()),
+                    "modes": c.modes,
                     "violations": c.violations,
                     "wall_ms": c.wall_ms,
                 })
@@ -179,6 +198,27 @@ impl Study {
                             fmt_opt(v.damping_ratio)
                         ),
                     );
+                }
+                for m in c.modes.iter().flat_map(|m| &m.modes) {
+                    w(
+                        &mut s,
+                        format!(
+                            "   {:<8} {:<18} linearised mode of the {} drive: {:.1} to {:.1} Hz, zeta {:.4} (mean {:.4})",
+                            m.spring,
+                            c.label,
+                            m.spring,
+                            m.window_min_hz,
+                            m.window_max_hz,
+                            m.window_effective_damping_ratio,
+                            m.window_mean_damping_ratio
+                        ),
+                    );
+                }
+                for &j in &self.vibration_coordinates {
+                    let name = &c.trajectory.coordinates[j];
+                    if !c.vibration.iter().any(|v| &v.coordinate == name) {
+                        w(&mut s, format!("   {name:<8} {:<18} {}", c.label, self.no_vibration_note()));
+                    }
                 }
             }
         }

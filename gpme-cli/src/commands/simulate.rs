@@ -238,6 +238,9 @@ fn run_study<const N: usize, const M: usize, Mo: Model<N, M>>(
             .iter()
             .filter_map(|&j| vibration(&trajectory, j, vibration_from, opts.vibration_min_frequency))
             .collect();
+        let (from, min_f) = (vibration_from, opts.vibration_min_frequency);
+        let modes =
+            crate::modes::along_path(model, &setup.drives, problem.friction.as_ref(), &trajectory, &vib, from, min_f);
         let violations = opts.limits.as_ref().map(|l| l.check(&trajectory)).unwrap_or_default();
         cases.push(CaseResult {
             key,
@@ -245,6 +248,7 @@ fn run_study<const N: usize, const M: usize, Mo: Model<N, M>>(
             feasibility: feasibility(&trajectory),
             trajectory,
             vibration,
+            modes,
             violations,
             max_friction_iterations: sim.max_friction_iterations,
             energy_balance_error: summary.energy_balance_error,
