@@ -45,6 +45,7 @@ fn simulate_writes_every_file_of_the_study() {
             "fig3_joint_coordinates.svg",
             "fig4_tip_path.svg",
             "friction.csv",
+            "modes_psi3.svg",
             "nofriction.csv",
             "report.json",
             "torque_power.svg",
