@@ -10,7 +10,7 @@
 //!   springs only. **Left out**: the gravity stiffness `T' dg/dq T`, the constraint-curvature
 //!   terms `(dT/dq)' F` of the applied and inertial forces, the velocity terms (`dh/dq`,
 //!   `dh/dqd`: centrifugal stiffening, gyroscopic coupling) and the stiffness of the bristles;
-//!   for the paper's model they are of order `m g r` (tens of N m/rad) against `s = 1e4 N m/rad`;
+//!   they are not estimated here;
 //! - damping `C_red = T' C T`, `C = diag(c_j)`: the drives' dampers plus, with friction, LuGre
 //!   linearised about the recorded bristle state with the normal force frozen. For a small
 //!   velocity `dv` at frequency `w`, eq. (6) gives `dzdot = a dv - b dz` with `a = dzdot/dv`

@@ -346,22 +346,56 @@ pub fn modes(path: &Path, cases: &[CaseResult], j: usize, from: f64) -> Result<(
         .label_font(("sans-serif", 11))
         .draw()
         .map_err(err)?;
-    let mut lines: Vec<(String, Vec<f64>, Vec<f64>)> = vec![];
+    let mut z_series: Vec<&[f64]> = vec![];
     for c in cases {
-        let Some(m) = &c.modes else { continue };
-        for mode in &m.modes {
-            lines.push((
-                format!("{}: linearised ({} drive)", c.label, mode.spring),
-                m.t.clone(),
-                mode.damping_ratio.clone(),
-            ));
+        z_series.extend(c.modes.iter().flat_map(|m| m.modes.iter().map(|m| m.damping_ratio.as_slice())));
+    }
+    let decay: Vec<f64> = cases.iter().filter_map(|c| vib(c).and_then(|v| v.damping_ratio)).collect();
+    z_series.push(&decay);
+    let (z0, z1) = range(&z_series);
+    let mut chart = ChartBuilder::on(&halves[1])
+        .caption(format!("Damping ratio of the modes ({name})"), ("sans-serif", 15))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..t_end.max(1e-9), z0..z1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("t (s)")
+        .y_desc("damping ratio")
+        .light_line_style(WHITE.mix(0.0))
+        .draw()
+        .map_err(err)?;
+    for (i, c) in cases.iter().enumerate() {
+        let col = COLOURS[i % COLOURS.len()];
+        if let Some(m) = &c.modes {
+            for mode in &m.modes {
+                chart
+                    .draw_series(LineSeries::new(strided(&m.t, &mode.damping_ratio), col.stroke_width(1)))
+                    .map_err(err)?
+                    .label(format!(
+                        "{}: linearised LuGre ({} drive), weighted mean {:.4}",
+                        c.label, mode.spring, mode.window_effective_damping_ratio
+                    ))
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2)));
+            }
         }
         if let Some(z) = vib(c).and_then(|v| v.damping_ratio) {
-            lines.push((format!("{}: from the decay, t >= {from} s ({z:.4})", c.label), vec![from, t_end], vec![z, z]));
+            chart
+                .draw_series(DashedLineSeries::new(vec![(from, z), (t_end, z)], 6, 4, col.stroke_width(2)))
+                .map_err(err)?
+                .label(format!("{}: from the decay, t >= {from} s ({z:.4})", c.label))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(1)));
         }
     }
-    let lines: Vec<(String, &[f64], &[f64])> =
-        lines.iter().map(|(l, t, z)| (l.clone(), t.as_slice(), z.as_slice())).collect();
-    panel(&halves[1], &format!("Damping ratio of the modes ({name})"), "t (s)", "damping ratio", &lines)?;
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 11))
+        .draw()
+        .map_err(err)?;
     root.present().map_err(err)
 }

@@ -29,6 +29,12 @@ fn friction_cuts_the_amplitude_tenfold() {
     near("amplitude with friction (rad)", f.amplitude, 4.42e-4, 0.1e-4);
     near("amplitude without friction (rad)", n.amplitude, 4.69e-3, 0.1e-3);
     assert!(n.amplitude / f.amplitude > 10.0, "ratio {}", n.amplitude / f.amplitude);
+    // The tip on its path, unstabilised.
+    near("max |Phi| without friction", case("nofriction").feasibility.max_constraint_residual, 4.3e-11, 0.5e-11);
+    // psi3's velocity in the window, against LuGre's Stribeck velocity of 0.175 rad/s.
+    let tr = &case("friction").trajectory;
+    let v = (0..tr.len()).filter(|&i| tr.t[i] >= 0.5).map(|i| tr.qd[2][i].abs()).fold(0.0, f64::max);
+    near("max |psi3_dot| with friction, t >= 0.5 s (rad/s)", v, 0.48, 0.01);
 }
 
 #[test]
