@@ -340,7 +340,7 @@ pub fn modes(path: &Path, cases: &[CaseResult], j: usize, from: f64) -> Result<(
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::LowerLeft)
+        .position(SeriesLabelPosition::LowerRight)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 11))
