@@ -6,11 +6,13 @@
 //! independent coordinates:
 //!
 //! - mass `M_red = T' M T`;
-//! - stiffness `K_red = T' K T`, `K = diag(s_j)` of the spring drives. **Kept**: the drives'
-//!   springs only. **Left out**: the gravity stiffness `T' dg/dq T`, the constraint-curvature
-//!   terms `(dT/dq)' F` of the applied and inertial forces, the velocity terms (`dh/dq`,
-//!   `dh/dqd`: centrifugal stiffening, gyroscopic coupling) and the stiffness of the bristles;
-//!   they are not estimated here;
+//! - stiffness `K_red = T' K T`, `K = diag(s_j)` of the spring drives ([`Mode::frequency_hz`]),
+//!   and a second time with the stiffness of gravity and of the constraint forces added,
+//!   `K + dg/dq - sum_k lambda_k d^2 Phi_k / dq^2` by central differences with the recorded
+//!   multipliers ([`Mode::frequency_full_hz`]: the curvature of the constraint manifold enters
+//!   through the multipliers, since `T' A' = 0`). **Left out** in both: the inertial terms of
+//!   the moving path (`d(M qdd + h)/dq`, `dh/dqd`: centrifugal stiffening, gyroscopic
+//!   coupling), the drives' and friction's dependence on q, and the stiffness of the bristles;
 //! - damping `C_red = T' C T`, `C = diag(c_j)`: the drives' dampers plus, with friction, LuGre
 //!   linearised about the recorded bristle state with the normal force frozen. For a small
 //!   velocity `dv` at frequency `w`, eq. (6) gives `dzdot = a dv - b dz` with `a = dzdot/dv`
@@ -45,6 +47,10 @@ pub struct Mode {
     pub spring: String,
     /// Natural frequency (Hz) at each of [`Modes::t`].
     pub frequency_hz: Vec<f64>,
+    /// The same with the stiffness of gravity and of the constraint forces added
+    /// (`dg/dq - sum_k lambda_k d^2 Phi_k / dq^2`, by central differences); NaN where that
+    /// mode's stiffness is not positive.
+    pub frequency_full_hz: Vec<f64>,
     /// Damping ratio at each of [`Modes::t`] (drive dampers and linearised LuGre).
     pub damping_ratio: Vec<f64>,
     /// Over the vibration window (`t >= from`): the frequency range (Hz), the plain mean of the
@@ -55,6 +61,9 @@ pub struct Mode {
     pub window_max_hz: f64,
     pub window_mean_damping_ratio: f64,
     pub window_effective_damping_ratio: f64,
+    /// The range of [`Mode::frequency_full_hz`] over the window (Hz).
+    pub full_window_min_hz: f64,
+    pub full_window_max_hz: f64,
 }
 
 /// The peak of the short-time spectrum of one coordinate's oscillation over time.
@@ -79,8 +88,9 @@ pub struct Modes {
     pub terms_kept: &'static str,
 }
 
-const KEPT: &str = "mass T'MT with T = [I; D] (eq. 11); stiffness of the drives' springs T'KT only \
-                    (gravity, constraint-curvature and velocity terms left out); damping of the \
+const KEPT: &str = "mass T'MT with T = [I; D] (eq. 11); stiffness T'KT of the drives' springs \
+                    (frequency_hz), plus gravity and constraint forces dg/dq - lambda d2Phi/dq2 \
+                    (frequency_full_hz); inertial and velocity terms left out; damping of the \
                     drives' dampers and LuGre linearised about the bristle state, f_n frozen";
 
 /// The dissipative part of `d mu / dv` of LuGre at `(v, z)` for small motions at `w` (rad/s).
@@ -97,6 +107,7 @@ fn modes_at<const N: usize, const M: usize>(
     terms: &Terms<N, M>,
     split: Split,
     stiffness: &[f64; N],
+    extra: Option<&DMatrix<f64>>,
     count: usize,
 ) -> Option<Vec<(f64, Vec<f64>, usize)>> {
     let d = velocity_map(&terms.a, split).ok()?;
@@ -110,9 +121,13 @@ fn modes_at<const N: usize, const M: usize>(
         }
     }
     let m = DMatrix::from_fn(N, N, |r, c| terms.mass[r][c]);
-    let k = DMatrix::from_diagonal(&nalgebra::DVector::from_row_slice(stiffness));
+    let mut k = DMatrix::from_diagonal(&nalgebra::DVector::from_row_slice(stiffness));
+    if let Some(g) = extra {
+        k += g;
+    }
     let m_red = t.transpose() * &m * &t;
     let k_red = t.transpose() * &k * &t;
+    let k_red = (&k_red + k_red.transpose()) * 0.5;
     let chol = m_red.cholesky()?;
     let l_inv = chol.l().try_inverse()?;
     let a = &l_inv * k_red * l_inv.transpose();
@@ -133,6 +148,33 @@ fn modes_at<const N: usize, const M: usize>(
         })
         .collect();
     (out.len() == count.min(n)).then_some(out)
+}
+
+/// The stiffness of gravity and of the constraint forces at a recorded state, by central
+/// differences: `dg/dq - sum_k lambda_k d^2 Phi_k / dq^2` (`M qdd + h + g = Q + A' lambda`,
+/// lambda frozen at its recorded value).
+fn geometric_stiffness<const N: usize, const M: usize, Mo: Model<N, M>>(
+    model: &Mo,
+    q: &[f64; N],
+    t: f64,
+    lambda: &[f64; M],
+) -> DMatrix<f64> {
+    let eps = 1e-6;
+    let mut out = DMatrix::zeros(N, N);
+    let (mut g, mut a, mut phi_t) = ([0.0; N], [[0.0; N]; M], [0.0; M]);
+    for j in 0..N {
+        for (sign, h) in [(1.0, eps), (-1.0, -eps)] {
+            let mut p = *q;
+            p[j] += h;
+            model.gravity(&p, &mut g);
+            model.constraint_jacobian(&p, t, &mut a, &mut phi_t);
+            for i in 0..N {
+                let constraint: f64 = (0..M).map(|k| a[k][i] * lambda[k]).sum();
+                out[(i, j)] += sign * (g[i] - constraint) / (2.0 * eps);
+            }
+        }
+    }
+    out
 }
 
 /// The modes of a recorded run of `model` every [`STRIDE`] along its path, and the short-time
@@ -163,13 +205,18 @@ pub fn along_path<const N: usize, const M: usize, Mo: Model<N, M>>(
     let dt = if tr.len() > 1 { (tr.t[tr.len() - 1] - tr.t[0]) / (tr.len() - 1) as f64 } else { STRIDE };
     let step = ((STRIDE / dt).round() as usize).max(1);
     let mut times = Vec::new();
-    let mut series: Vec<(Vec<f64>, Vec<f64>, usize)> = vec![(vec![], vec![], 0); count];
+    // Per mode: frequency (springs), damping ratio, spring coordinate, frequency (full).
+    type Series = (Vec<f64>, Vec<f64>, usize, Vec<f64>);
+    let mut series: Vec<Series> = vec![(vec![], vec![], 0, vec![]); count];
     let mut terms = Terms::<N, M>::default();
     for i in (0..tr.len()).step_by(step) {
         let q: [f64; N] = std::array::from_fn(|j| tr.q[j][i]);
         let qd: [f64; N] = std::array::from_fn(|j| tr.qd[j][i]);
         model.terms(&q, &qd, tr.t[i], &mut terms);
-        let Some(found) = modes_at(&terms, split, &stiffness, count) else { continue };
+        let Some(found) = modes_at(&terms, split, &stiffness, None, count) else { continue };
+        let lambda: [f64; M] = std::array::from_fn(|k| tr.lambda[k][i]);
+        let geometric = geometric_stiffness(model, &q, tr.t[i], &lambda);
+        let full = modes_at(&terms, split, &stiffness, Some(&geometric), count);
         times.push(tr.t[i]);
         for (k, (w, phi, spring)) in found.into_iter().enumerate() {
             let c: f64 = (0..N)
@@ -181,6 +228,8 @@ pub fn along_path<const N: usize, const M: usize, Mo: Model<N, M>>(
                 })
                 .sum();
             series[k].0.push(w / (2.0 * std::f64::consts::PI));
+            let w_full = full.as_ref().and_then(|f| f.get(k)).map_or(f64::NAN, |f| f.0);
+            series[k].3.push(w_full / (2.0 * std::f64::consts::PI));
             series[k].1.push(c / (2.0 * w));
             series[k].2 = spring;
         }
@@ -188,8 +237,9 @@ pub fn along_path<const N: usize, const M: usize, Mo: Model<N, M>>(
     let in_window: Vec<usize> = (0..times.len()).filter(|&i| times[i] >= from).collect();
     let modes = series
         .into_iter()
-        .map(|(f, z, spring)| {
+        .map(|(f, z, spring, full)| {
             let wf: Vec<f64> = in_window.iter().map(|&i| f[i]).collect();
+            let wfull: Vec<f64> = in_window.iter().map(|&i| full[i]).collect();
             let mean = if in_window.is_empty() {
                 f64::NAN
             } else {
@@ -209,7 +259,10 @@ pub fn along_path<const N: usize, const M: usize, Mo: Model<N, M>>(
                 window_min_hz: wf.iter().copied().fold(f64::INFINITY, f64::min),
                 window_max_hz: wf.iter().copied().fold(f64::NEG_INFINITY, f64::max),
                 window_mean_damping_ratio: mean,
+                full_window_min_hz: wfull.iter().copied().fold(f64::INFINITY, f64::min),
+                full_window_max_hz: wfull.iter().copied().fold(f64::NEG_INFINITY, f64::max),
                 frequency_hz: f,
+                frequency_full_hz: full,
                 damping_ratio: z,
             }
         })
@@ -259,4 +312,33 @@ pub fn short_time_peaks(tr: &Trajectory, j: usize, min_frequency: f64) -> ShortT
         start += hop;
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use gpme_models::paper_4link;
+
+    #[test]
+    fn the_geometric_stiffness_is_the_hessian_of_the_potential_plus_a_symmetric_constraint_part() {
+        let model = paper_4link::Model::default();
+        let q = [0.3, 4.5, 0.7, 0.25];
+        let k = geometric_stiffness(&model, &q, 0.0, &[0.0, 0.0]);
+        let e = 1e-4;
+        for i in 0..4 {
+            for j in 0..4 {
+                let v = |di: f64, dj: f64| {
+                    let mut p = q;
+                    p[i] += di;
+                    p[j] += dj;
+                    model.potential_energy(&p)
+                };
+                let h = (v(e, e) - v(e, -e) - v(-e, e) + v(-e, -e)) / (4.0 * e * e);
+                assert!((k[(i, j)] - h).abs() < 1e-4 * (1.0 + h.abs()), "({i}, {j}): {} vs {h}", k[(i, j)]);
+            }
+        }
+        let kc = geometric_stiffness(&model, &q, 0.0, &[3.0, -2.0]) - k;
+        assert!(kc.norm() > 1e-3, "the constraint forces add stiffness");
+        assert!((&kc - kc.transpose()).norm() < 1e-5 * kc.norm(), "{kc}");
+    }
 }

@@ -203,12 +203,14 @@ impl Study {
                     w(
                         &mut s,
                         format!(
-                            "   {:<8} {:<18} linearised mode of the {} drive: {:.1} to {:.1} Hz, zeta {:.4} (mean {:.4})",
+                            "   {:<8} {:<18} linearised mode of the {} drive: {:.1} to {:.1} Hz ({:.1} to {:.1} with gravity and constraint forces), zeta {:.4} (mean {:.4})",
                             m.spring,
                             c.label,
                             m.spring,
                             m.window_min_hz,
                             m.window_max_hz,
+                            m.full_window_min_hz,
+                            m.full_window_max_hz,
                             m.window_effective_damping_ratio,
                             m.window_mean_damping_ratio
                         ),
