@@ -55,6 +55,9 @@ fn the_fft_peaks_lie_inside_the_modal_sweep_of_either_case() {
         near(&format!("{key}: FFT peak (Hz)"), v.frequency, peak, 0.3);
         assert!(v.frequency > m[0].window_min_hz && v.frequency < m[0].window_max_hz);
     }
+    // Why the two peaks differ: friction slows link 1, so the arm is elsewhere at a given time.
+    let psi1 = |key: &str| case(key).trajectory.q[0].last().copied().unwrap();
+    assert!(psi1("friction") < psi1("nofriction") - 0.2, "psi1(1 s): {} vs {}", psi1("friction"), psi1("nofriction"));
 }
 
 #[test]
