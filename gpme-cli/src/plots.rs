@@ -94,13 +94,25 @@ where
             .label(label)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(err)
+    legend(chart, SeriesLabelPosition::UpperRight, None)
+}
+
+/// The legend of a panel, on a light box.
+fn legend<'a, X, Y>(
+    chart: &mut ChartContext<'a, SVGBackend<'a>, Cartesian2d<X, Y>>,
+    position: SeriesLabelPosition,
+    font_size: Option<u32>,
+) -> Result<()>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let mut labels = chart.configure_series_labels();
+    labels.position(position).background_style(WHITE.mix(0.85)).border_style(BLACK);
+    if let Some(size) = font_size {
+        labels.label_font(("sans-serif", size));
+    }
+    labels.draw().map_err(err)
 }
 
 fn grid(n: usize) -> (usize, usize) {
@@ -338,14 +350,7 @@ pub fn modes(path: &Path, cases: &[CaseResult], j: usize, from: f64) -> Result<(
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(1)));
         }
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 11))
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart, SeriesLabelPosition::LowerRight, Some(11))?;
     let mut z_series: Vec<&[f64]> = vec![];
     for c in cases {
         z_series.extend(c.modes.iter().flat_map(|m| m.modes.iter().map(|m| m.damping_ratio.as_slice())));
@@ -389,13 +394,6 @@ pub fn modes(path: &Path, cases: &[CaseResult], j: usize, from: f64) -> Result<(
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(1)));
         }
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 11))
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart, SeriesLabelPosition::UpperLeft, Some(11))?;
     root.present().map_err(err)
 }

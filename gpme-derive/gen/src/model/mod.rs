@@ -84,13 +84,8 @@ impl Axis {
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum BinOp {
-    Add,
-    Sub,
-    Mul,
-    Div,
-}
+/// The four operators, as parsed: a plain enum with no syntax tree in it.
+pub use crate::syntax::BinOp;
 
 /// A resolved expression. Angles are in radians except under [`Expr::Deg`], kept apart so that
 /// multiples of 90 degrees lower to exact sines and cosines.

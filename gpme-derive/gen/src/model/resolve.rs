@@ -2,10 +2,10 @@
 //! that read a declaration's blocks (each key once, every key known).
 
 use super::constants::{MAX_CONSTANT, MAX_EXPONENT};
-use super::{Axis, BinOp, CoordId, Expr, ParamId, PointId};
+use super::{Axis, CoordId, Expr, ParamId, PointId};
 use crate::expr::Func;
 use crate::num::Num;
-use crate::syntax::{self, Ex, Field, Unit, Value};
+use crate::syntax::{Ex, Field, Unit, Value};
 use proc_macro2::Span;
 use std::collections::BTreeMap;
 use syn::Ident;
@@ -160,12 +160,7 @@ impl Names<'_> {
             Ex::Angle(x, Unit::Deg, s) => Expr::Deg(Box::new(self.resolve(cx, x, scope)), *s),
             Ex::Bin(l, op, r) => {
                 let span = e.span();
-                let op = match op {
-                    syntax::BinOp::Add => BinOp::Add,
-                    syntax::BinOp::Sub => BinOp::Sub,
-                    syntax::BinOp::Mul => BinOp::Mul,
-                    syntax::BinOp::Div => BinOp::Div,
-                };
+                let op = *op;
                 let l = self.resolve(cx, l, scope);
                 let r = self.resolve(cx, r, scope);
                 Expr::Bin(Box::new(l), op, Box::new(r), span)
