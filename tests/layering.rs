@@ -31,8 +31,10 @@ fn sources(dir: &Path) -> Vec<(PathBuf, String)> {
 /// The first path segment of every `crate::` reference in code (not in comments).
 fn crate_refs(text: &str) -> Vec<String> {
     let mut out = Vec::new();
-    for line in text.lines().map(str::trim_start).filter(|l| !l.starts_with("//")) {
-        let mut rest = line;
+    // Comments out, statements on one line: a `use crate::{` may continue on the next lines.
+    let code: String = text.lines().map(|l| l.split("//").next().unwrap_or("")).collect::<Vec<_>>().join(" ");
+    {
+        let mut rest = code.as_str();
         while let Some(i) = rest.find("crate::") {
             rest = &rest[i + "crate::".len()..];
             if let Some(list) = rest.strip_prefix('{') {
@@ -134,8 +136,8 @@ fn runtime_modules_use_only_modules_further_down() {
 
 #[test]
 fn the_reference_parser_sees_every_kind_of_use() {
-    let text = "use crate::{a::b, C, d::{e, f}};\n// crate::comment\nlet x = crate::math::sqrt(2.0);";
-    assert_eq!(crate_refs(text), ["a", "C", "d", "math"]);
+    let text = "use crate::{a::b, C, d::{e, f}};\n// crate::comment\nlet x = crate::math::sqrt(2.0);\nuse crate::{\n    g::h,\n    I,\n};";
+    assert_eq!(crate_refs(text), ["a", "C", "d", "math", "g", "I"]);
 }
 
 #[test]
@@ -150,6 +152,12 @@ fn no_generator_stage_after_the_model_sees_the_syntax_tree() {
         }
         if crate_refs(&text).iter().any(|r| r == "syntax") {
             wrong.push(format!("{}: `{module}` uses `crate::syntax`", file.display()));
+        }
+        // Spans and identifiers are all a later stage keeps of what was written.
+        for line in text.lines().filter(|l| !l.trim_start().starts_with("//")) {
+            if line.contains("syn::") && !line.contains("syn::Ident") && !line.contains("syn::Span") {
+                wrong.push(format!("{}: `{module}` uses syn: {}", file.display(), line.trim()));
+            }
         }
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));

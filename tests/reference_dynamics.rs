@@ -247,7 +247,8 @@ fn step_target_with_friction_ends_in_a_friction_error_not_nan() {
     assert!(k >= 1.0 && (t - k * h).abs() <= 1e-12 * t, "t = {t} is not a multiple of h");
     assert!(t <= stage_t && stage_t <= t + h * (1.0 + 1e-12), "t = {t}, stage_t = {stage_t}");
     // README: "ends in a FrictionNotConverged error at 11.65 ms" (the stage; the step began at t).
-    assert!((11.0e-3..=12.5e-3).contains(&stage_t), "stage_t = {stage_t}");
+    // The README's figures: the stage at 11.65 ms of the step from 11.60 ms.
+    assert!((stage_t - 11.65e-3).abs() < 1e-9 && (t - 11.60e-3).abs() < 1e-9, "t = {t}, stage_t = {stage_t}");
     assert_eq!(iterations, setup.settings.friction_max_iterations);
     eprintln!("step target: t = {t}, stage_t = {stage_t}, change {change:.3e}, grew {grew}");
     // Observed divergence: the normal forces change by 240 % per iteration at the cap, and more

@@ -326,7 +326,8 @@ mod tests {
         assert_eq!(spectral_peak(&freq, &[1.0, 0.4, 0.1, 0.0], 10.0, 0.1), None);
         // An interior peak is refined between its neighbours.
         let f = spectral_peak(&freq, &[1.0, 0.2, 0.5, 0.3], 10.0, 0.1).unwrap();
-        assert!(f > 312.5 && f < 937.5, "{f}");
+        // Towards the larger neighbour, by less than half a bin.
+        assert!(f > 625.0 && f < 781.25, "{f}");
         // Too few cycles in the window.
         assert_eq!(spectral_peak(&freq, &[1.0, 0.2, 0.5, 0.3], 10.0, 0.003), None);
     }

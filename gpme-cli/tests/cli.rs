@@ -58,8 +58,28 @@ fn eval_prints_every_key_and_agrees_with_numeric() {
     }
     assert_eq!(g[0]["mass_matrix"].as_array().unwrap().len(), 4);
     assert_eq!(g[0]["constraint_jacobian"].as_array().unwrap().len(), 2);
-    let (a, b) = (g[0]["kinetic_energy"].as_f64().unwrap(), n[0]["kinetic_energy"].as_f64().unwrap());
-    assert!((a - b).abs() < 1e-12 * a.abs().max(1.0), "{a} vs {b}");
+    assert_agree(&g, &n);
+    // The two paths compute differently, so some last digit differs: --numeric was obeyed.
+    assert_ne!(out, num, "--numeric printed the generated path's output");
+}
+
+/// Every number of two `gpme eval` outputs agrees to 1e-10 (relative to the entry's scale).
+fn assert_agree(a: &serde_json::Value, b: &serde_json::Value) {
+    fn flat(v: &serde_json::Value, out: &mut Vec<f64>) {
+        match v {
+            serde_json::Value::Number(x) => out.push(x.as_f64().unwrap()),
+            serde_json::Value::Array(xs) => xs.iter().for_each(|x| flat(x, out)),
+            serde_json::Value::Object(m) => m.values().for_each(|x| flat(x, out)),
+            _ => {}
+        }
+    }
+    let (mut x, mut y) = (Vec::new(), Vec::new());
+    flat(a, &mut x);
+    flat(b, &mut y);
+    assert_eq!(x.len(), y.len());
+    for (p, q) in x.iter().zip(&y) {
+        assert!((p - q).abs() <= 1e-10 * p.abs().max(1.0), "{p} vs {q}");
+    }
 }
 
 #[test]
@@ -68,7 +88,13 @@ fn eval_loads_a_model_file() {
     let model = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/data/puma560.json");
     let (code, out, err) = gpme(&["eval", model, "--states", &f]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("joint_torques"));
+    let (code, compiled, err) = gpme(&["eval", "puma560", "--states", &f]);
+    assert_eq!(code, 0, "{err}");
+    let (a, b): (serde_json::Value, serde_json::Value) =
+        (serde_json::from_str(&out).unwrap(), serde_json::from_str(&compiled).unwrap());
+    assert!(a[0]["joint_torques"].as_array().is_some_and(|t| t.len() == 6), "{out}");
+    assert_agree(&a, &b);
+    assert_ne!(out, compiled, "the model file was not evaluated on the numeric path");
 }
 
 #[test]

@@ -37,8 +37,20 @@ fn check(args: &[String], out: &Path) -> i32 {
         assert!(listing(out).is_empty(), "{args:?} failed but left {:?}", listing(out));
     }
     let files = listing(out);
+    if args[0] == "simulate" && code == 0 {
+        assert!(!files.is_empty(), "{args:?}: exit 0 but nothing written");
+    }
     if !files.is_empty() {
-        assert!(files.contains(&"report.json".to_string()), "{args:?}: partial output {files:?}");
+        // A complete study: the report, the figures every study has, and one CSV per case.
+        let has = |f: &str| files.iter().any(|x| x == f);
+        assert!(
+            has("report.json") && has("fig3_joint_coordinates.svg") && has("torque_power.svg"),
+            "{args:?}: {files:?}"
+        );
+        let report: Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+        for case in report["cases"].as_array().unwrap() {
+            assert!(has(&format!("{}.csv", case["case"].as_str().unwrap())), "{args:?}: {files:?}");
+        }
         assert!(!files.iter().any(|f| f.starts_with(".gpme-staging")), "{args:?}: staging left {files:?}");
     }
     code
@@ -150,7 +162,7 @@ fn random_flag_lists_exit_0_1_or_2_and_leave_all_or_nothing() {
     let dir = scratch("flags");
     let out = dir.join("out");
     let limits = dir.join("l.toml");
-    std::fs::write(&limits, "[joints.psi1]\nvelocity = 0.1\n").unwrap();
+    std::fs::write(&limits, "[joints.psi1]\nvelocity = 1e-4\n").unwrap();
     let pool: &[(&str, &[&str])] = &[
         ("--t-end", &["0.004", "0", "-1", "nan", "1e9", "x", "0.00015"]),
         ("--h", &["1e-4", "0", "2", "inf", "5e-4"]),
@@ -164,6 +176,7 @@ fn random_flag_lists_exit_0_1_or_2_and_leave_all_or_nothing() {
         ("--limits", &["LIMITS", "/nonexistent.toml"]),
     ];
     let mut rng = Rng::new(7);
+    let mut seen = [0; 3];
     for _ in 0..100 {
         let command = if rng.next_u64().is_multiple_of(3) { "check" } else { "simulate" };
         let mut args = vec![command.to_string(), "paper_4link".to_string(), "--t-end".into(), "0.004".into()];
@@ -178,6 +191,8 @@ fn random_flag_lists_exit_0_1_or_2_and_leave_all_or_nothing() {
         } else if !args.iter().any(|a| a == "--limits") {
             args.extend(["--limits".to_string(), limits.to_string_lossy().into_owned()]);
         }
-        check(&args, &out);
+        seen[check(&args, &out) as usize] += 1;
     }
+    // The lists must reach every outcome: runs that pass, limits exceeded, and refusals.
+    assert!(seen.iter().all(|&n| n > 0), "exit 0, 1, 2 seen {seen:?} times");
 }

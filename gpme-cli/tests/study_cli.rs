@@ -228,3 +228,49 @@ fn leaving_a_joints_travel_is_reported() {
     let (code, out, err) = gpme(&["check", "paper_4link", "--t-end", "0.05", "--friction", "off", "--limits", &limits]);
     assert_eq!(code, 0, "{out}{err}");
 }
+
+#[test]
+fn every_kind_of_limit_can_be_exceeded_and_an_early_stop_fails_check() {
+    let dir = scratch("every-limit");
+    let tight = file(
+        &dir,
+        "tight.toml",
+        "[joints.psi2]\nacceleration = 1e-3\njerk = 1e-3\ntorque = 1e-3\npower = 1e-3\n\n\
+         [points.E]\nspeed = 1e-3\nacceleration = 1e-3\njerk = 1e-3\n\n[constraints]\nresidual = 1e-20\n",
+    );
+    let (code, out, err) = gpme(&["check", "paper_4link", "--t-end", "0.05", "--friction", "off", "--limits", &tight]);
+    assert_eq!(code, 1, "{err}");
+    for what in [
+        "joint psi2 acceleration",
+        "joint psi2 jerk",
+        "joint psi2 torque",
+        "joint psi2 power",
+        "point E speed",
+        "point E acceleration",
+        "point E jerk",
+        "constraint residual",
+    ] {
+        assert!(out.contains(&format!("{what} exceeds")), "{what}: {out}");
+    }
+    // A step target makes the friction loop fail at 11.65 ms: the run stops early.
+    let paper = include_str!("../../models/data/paper_4link.json");
+    let step =
+        paper.replacen("\"profile\": \"cosine_ramp\"", "\"profile\": \"step\"", 1).replacen("\"t_end_s\": 0.5,", "", 1);
+    let model = file(&dir, "step.json", &step);
+    let none = file(&dir, "none.toml", "");
+    let (code, out, err) = gpme(&["check", &model, "--t-end", "0.02", "--friction", "on", "--limits", &none]);
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(out.contains("the run stopped early") && out.contains("friction loop"), "{out}");
+}
+
+#[test]
+fn a_failure_while_placing_the_files_takes_back_what_was_placed() {
+    let out = scratch("placing");
+    // A non-empty folder where a figure should go: its rename fails after the CSVs are in place.
+    std::fs::create_dir_all(out.join("fig4_tip_path.svg")).unwrap();
+    std::fs::write(out.join("fig4_tip_path.svg").join("keep"), "x").unwrap();
+    let (code, stdout, stderr) = gpme(&["simulate", "paper_4link", "--t-end", "0.01", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 2, "{stdout}{stderr}");
+    assert!(stderr.contains("cannot move") && stderr.contains("fig4_tip_path.svg"), "{stderr}");
+    assert_eq!(listing(&out), ["fig4_tip_path.svg"], "only what was there before remains");
+}

@@ -50,7 +50,7 @@ fn the_fft_peaks_lie_inside_the_modal_sweep_of_either_case() {
         near(&format!("{key}: with gravity and constraint forces, highest (Hz)"), m[0].full_window_max_hz, 87.5, 0.2);
         let shift =
             m[0].frequency_full_hz.iter().zip(&m[0].frequency_hz).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-        assert!(shift < 0.15, "{key}: gravity and constraint forces move the mode by {shift} Hz");
+        assert!(shift < 0.15 && shift > 1e-4, "{key}: gravity and constraint forces move the mode by {shift} Hz");
         let v = &c.vibration[0];
         near(&format!("{key}: FFT peak (Hz)"), v.frequency, peak, 0.3);
         assert!(v.frequency > m[0].window_min_hz && v.frequency < m[0].window_max_hz);

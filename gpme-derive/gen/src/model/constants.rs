@@ -91,6 +91,11 @@ mod tests {
         assert!(error("2^5000", "E.x").is_some_and(|e| e.contains("exponent")));
         assert!(error("((a^100)^100)^100", "E.x").is_some_and(|e| e.contains("exponent")));
         assert_eq!(error("1.0", "(E.x / a)^2 - 1"), None);
+        // The bounds the README states: magnitudes up to 1e15, down to 1e-15.
+        assert_eq!(error("1e15", "E.x"), None);
+        assert!(error("2e15", "E.x").is_some_and(|e| e.contains("too large")));
+        assert_eq!(error("1e-15", "E.x"), None);
+        assert!(error("5e-16", "E.x").is_some_and(|e| e.contains("too small")));
     }
 
     #[test]
