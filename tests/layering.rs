@@ -125,7 +125,7 @@ fn runtime_modules_use_only_modules_further_down() {
         &["record"],
         &["state"],
         &["gpme"],
-        &["drive", "lugre"],
+        &["drive", "lugre", "time_law"],
         &["model"],
         &["linalg"],
         &["math"],

@@ -11,7 +11,7 @@
 //! | [`record`] | samples of a run, recorders, the run's summary |
 //! | [`state`] | the integrated state and the right-hand side at a state |
 //! | [`gpme`] | eq. (11) (`K_dc`, `D`) and eq. (12), and the multiplier form |
-//! | [`drive`], [`lugre`] | applied forces: drives, user forces, LuGre friction (eq. 6-8) |
+//! | [`drive`], [`lugre`], [`time_law`] | applied forces: drives, user forces, LuGre friction (eq. 6-8); time laws `s(t)` of timed patterns |
 //! | `model` | the [`Model`] trait and the types generated code writes into |
 //! | [`linalg`], [`math`] | fixed-size LU; float functions from `std` or `libm` |
 #![cfg_attr(not(feature = "std"), no_std)]
@@ -29,6 +29,7 @@ pub mod numeric;
 pub mod record;
 pub mod simulate;
 pub mod state;
+pub mod time_law;
 
 pub use drive::{Drive, Forces, Profile};
 pub use lugre::LuGre;
@@ -41,3 +42,4 @@ pub use record::VecRecorder;
 pub use record::{PointMotion, Recorder, Sample, Summary};
 pub use simulate::{consistent_initial_state, Form, Problem, Settings, SimError, Simulation, Stabilization};
 pub use state::{RightHandSide, State};
+pub use time_law::{PathParameter, TimeLaw, TimeLawError};
