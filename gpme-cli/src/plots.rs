@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -95,6 +96,25 @@ where
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
     }
     legend(chart, SeriesLabelPosition::UpperRight, None)
+}
+
+/// A panel over `[0, t_end]` s with its caption, axis names and mesh.
+fn time_axes<'a>(
+    area: &DrawingArea<SVGBackend<'a>, Shift>,
+    title: &str,
+    y_desc: &str,
+    t_end: f64,
+    (y0, y1): (f64, f64),
+) -> Result<ChartContext<'a, SVGBackend<'a>, Cartesian2d<RangedCoordf64, RangedCoordf64>>> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 15))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..t_end.max(1e-9), y0..y1)
+        .map_err(err)?;
+    chart.configure_mesh().x_desc("t (s)").y_desc(y_desc).light_line_style(WHITE.mix(0.0)).draw().map_err(err)?;
+    Ok(chart)
 }
 
 /// The legend of a panel, on a light box.
@@ -309,24 +329,11 @@ pub fn modes(path: &Path, cases: &[CaseResult], j: usize, from: f64) -> Result<(
     let peaks: Vec<f64> = cases.iter().filter_map(|c| vib(c).map(|v| v.frequency)).collect();
     f_series.push(&peaks);
     let (f0, f1) = range(&f_series);
-    let mut chart = ChartBuilder::on(&halves[0])
-        .caption(format!("Modal frequency along the path and the run's vibration of {name}"), ("sans-serif", 15))
-        .margin(10)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(0.0..t_end.max(1e-9), f0..f1)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc("t (s)")
-        .y_desc("frequency (Hz)")
-        .light_line_style(WHITE.mix(0.0))
-        .draw()
-        .map_err(err)?;
+    let title = format!("Modal frequency along the path and the run's vibration of {name}");
+    let mut chart = time_axes(&halves[0], &title, "frequency (Hz)", t_end, (f0, f1))?;
     for (i, c) in cases.iter().enumerate() {
         let col = COLOURS[i % COLOURS.len()];
-        for m in c.modes.iter().flat_map(|m| &m.modes) {
-            let t = &c.modes.as_ref().expect("modes").t;
+        for (t, m) in c.modes.iter().flat_map(|m| m.modes.iter().map(move |mode| (&m.t, mode))) {
             chart
                 .draw_series(LineSeries::new(strided(t, &m.frequency_hz), col.stroke_width(2)))
                 .map_err(err)?
@@ -358,20 +365,8 @@ pub fn modes(path: &Path, cases: &[CaseResult], j: usize, from: f64) -> Result<(
     let decay: Vec<f64> = cases.iter().filter_map(|c| vib(c).and_then(|v| v.damping_ratio)).collect();
     z_series.push(&decay);
     let (z0, z1) = range(&z_series);
-    let mut chart = ChartBuilder::on(&halves[1])
-        .caption(format!("Damping ratio of the modes ({name})"), ("sans-serif", 15))
-        .margin(10)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(0.0..t_end.max(1e-9), z0..z1)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc("t (s)")
-        .y_desc("damping ratio")
-        .light_line_style(WHITE.mix(0.0))
-        .draw()
-        .map_err(err)?;
+    let title = format!("Damping ratio of the modes ({name})");
+    let mut chart = time_axes(&halves[1], &title, "damping ratio", t_end, (z0, z1))?;
     for (i, c) in cases.iter().enumerate() {
         let col = COLOURS[i % COLOURS.len()];
         if let Some(m) = &c.modes {
