@@ -92,6 +92,8 @@ fn leak_info(m: &NumericModel, ranges: &[Option<[f64; 2]>]) -> &'static ModelInf
         independent: leak(m.independent.clone()),
         dependent: leak((0..n).filter(|i| !m.independent.contains(i)).collect()),
         tip: m.tip,
+        tasks: &[],
+        time_law: None,
         mass_algorithm: "numeric path (Jacobians)",
         ops: &[],
         equations: "",

@@ -31,11 +31,14 @@ pub mod simulate;
 pub mod state;
 pub mod time_law;
 
+/// Task patterns (line, circle, ellipse, helix, a held axis) as equations over any scalar.
+pub use gpme_pattern as pattern;
+
 pub use drive::{Drive, Forces, Profile};
 pub use lugre::LuGre;
 pub use model::{
     Convention, JointKind, Model, ModelInfo, OpCounts, ParamInfo, PointInfo, PointKinematics, Terms, UnknownParam,
-    Wrench,
+    Untimed, Wrench,
 };
 #[cfg(feature = "std")]
 pub use record::VecRecorder;

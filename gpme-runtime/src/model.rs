@@ -68,6 +68,10 @@ pub struct ModelInfo {
     pub constraints: &'static [&'static str],
     pub independent: &'static [usize],
     pub dependent: &'static [usize],
+    /// The declared task patterns, one line each (`"path: E follows line (timed)"`).
+    pub tasks: &'static [&'static str],
+    /// The declared time law of the timed patterns; `None`: the model has none.
+    pub time_law: Option<crate::TimeLaw>,
     /// The point the constraints use (`None`: the tip is the origin of the last link frame).
     pub tip: Option<usize>,
     /// How the mass matrix was generated.
@@ -133,6 +137,10 @@ impl<const N: usize, const M: usize> Default for Terms<N, M> {
     }
 }
 
+/// A time law was given to a model without timed patterns.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Untimed;
+
 /// A parameter name the model does not have.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct UnknownParam;
@@ -160,6 +168,16 @@ pub trait Model<const N: usize, const M: usize> {
     fn constraint_jacobian(&self, q: &[f64; N], t: f64, a: &mut [[f64; N]; M], phi_t: &mut [f64; M]);
     /// `b` in `A qdd + b = 0`.
     fn constraint_bias(&self, q: &[f64; N], qd: &[f64; N], t: f64, b: &mut [f64; M]);
+    /// The time law that moves `s` of the timed patterns (`None`: the model has none). Its
+    /// numbers are also parameters: `set_param("T", ..)` sets its duration.
+    fn time_law(&self) -> Option<crate::TimeLaw> {
+        None
+    }
+    /// Chooses the time law of a timed model at run time.
+    fn set_time_law(&mut self, law: crate::TimeLaw) -> Result<(), Untimed> {
+        let _ = law;
+        Err(Untimed)
+    }
     /// Kinematics of the declared point `k`.
     fn point(&self, k: usize, q: &[f64; N], qd: &[f64; N], out: &mut PointKinematics<N>);
     /// Kinematics of the tip (see [`ModelInfo::tip`]).

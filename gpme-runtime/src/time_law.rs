@@ -72,6 +72,73 @@ impl TimeLaw {
         }
     }
 
+    /// The law's kind as written in model declarations, data files and on the command line.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            TimeLaw::Trapezoidal { .. } => "trapezoidal",
+            TimeLaw::Quintic { .. } => "quintic",
+            TimeLaw::Cycloidal { .. } => "cycloidal",
+            TimeLaw::SCurve { .. } => "s_curve",
+        }
+    }
+
+    /// A law of kind `kind` (see [`TimeLaw::kind`]) with duration `duration` and, where the
+    /// kind has them, fractions of 1/4 (accelerating) and 1/4 (jerk-limited); `None` for an
+    /// unknown kind.
+    pub fn of_kind(kind: &str, duration: f64) -> Option<TimeLaw> {
+        Some(match kind {
+            "trapezoidal" => TimeLaw::Trapezoidal { duration, accel_fraction: 0.25 },
+            "quintic" => TimeLaw::Quintic { duration },
+            "cycloidal" => TimeLaw::Cycloidal { duration },
+            "s_curve" => TimeLaw::SCurve { duration, accel_fraction: 0.25, jerk_fraction: 0.25 },
+            _ => return None,
+        })
+    }
+
+    /// The names of every kind, for listings and suggestions.
+    pub const KINDS: [&'static str; 4] = ["trapezoidal", "quintic", "cycloidal", "s_curve"];
+
+    /// The law's numbers by name, as model parameters: `T` (s), and where the kind has them
+    /// `accel_fraction` and `jerk_fraction`. `None` for a name the kind does not have.
+    pub fn param(&self, name: &str) -> Option<f64> {
+        match (*self, name) {
+            (_, "T") => Some(self.duration()),
+            (TimeLaw::Trapezoidal { accel_fraction, .. }, "accel_fraction")
+            | (TimeLaw::SCurve { accel_fraction, .. }, "accel_fraction") => Some(accel_fraction),
+            (TimeLaw::SCurve { jerk_fraction, .. }, "jerk_fraction") => Some(jerk_fraction),
+            _ => None,
+        }
+    }
+
+    /// The names [`TimeLaw::param`] knows for this kind.
+    pub fn param_names(&self) -> &'static [&'static str] {
+        match self {
+            TimeLaw::Trapezoidal { .. } => &["T", "accel_fraction"],
+            TimeLaw::Quintic { .. } | TimeLaw::Cycloidal { .. } => &["T"],
+            TimeLaw::SCurve { .. } => &["T", "accel_fraction", "jerk_fraction"],
+        }
+    }
+
+    /// Sets one of [`TimeLaw::param_names`]; the value is checked by [`TimeLaw::validate`].
+    pub fn set_param(&mut self, name: &str, value: f64) -> Result<(), crate::UnknownParam> {
+        match (self, name) {
+            (
+                TimeLaw::Trapezoidal { duration, .. }
+                | TimeLaw::Quintic { duration }
+                | TimeLaw::Cycloidal { duration }
+                | TimeLaw::SCurve { duration, .. },
+                "T",
+            ) => *duration = value,
+            (
+                TimeLaw::Trapezoidal { accel_fraction, .. } | TimeLaw::SCurve { accel_fraction, .. },
+                "accel_fraction",
+            ) => *accel_fraction = value,
+            (TimeLaw::SCurve { jerk_fraction, .. }, "jerk_fraction") => *jerk_fraction = value,
+            _ => return Err(crate::UnknownParam),
+        }
+        Ok(())
+    }
+
     /// Checks the law's numbers; [`TimeLaw::at`] assumes a law that passed.
     pub fn validate(&self) -> Result<(), TimeLawError> {
         let t = self.duration();

@@ -98,6 +98,8 @@ pub fn stub(input: TokenStream) -> TokenStream {
                 independent: &[],
                 dependent: &[],
                 tip: None,
+                tasks: &[],
+                time_law: None,
                 mass_algorithm: "",
                 ops: &[],
                 equations: "",

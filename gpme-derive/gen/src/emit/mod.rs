@@ -197,6 +197,8 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
                 independent: &[#(#indep),*],
                 dependent: &[#(#dep),*],
                 tip: #tip_info,
+                tasks: &[],
+                time_law: None,
                 mass_algorithm: #mass_alg,
                 ops: &[#(#ops_items),*],
                 equations: #text,
