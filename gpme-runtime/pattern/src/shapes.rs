@@ -64,6 +64,9 @@ impl<S: Scalar> FrameFields<S> {
     }
 }
 
+/// A field by name, checked against the shape's table.
+type Lookup<'a, S> = dyn FnMut(&str) -> Result<Option<Field<S>>, SpecError> + 'a;
+
 impl<S: Scalar> Pattern<S> {
     /// A pattern from its fields; `field` returns what was written for a field, or `None`.
     /// The caller rejects names the shape does not have (see [`ShapeInfo::field`]).
@@ -97,15 +100,14 @@ impl<S: Scalar> Pattern<S> {
             }
         }
         let zero = || [S::num(0.0), S::num(0.0), S::num(0.0)];
-        let frame =
-            |get: &mut dyn FnMut(&str) -> Result<Option<Field<S>>, SpecError>| -> Result<FrameFields<S>, SpecError> {
-                let center = vector(get("center")?).unwrap_or_else(zero);
-                let normal = vector(get("normal")?).unwrap_or_else(|| [S::num(0.0), S::num(0.0), S::num(1.0)]);
-                let x_axis = vector(get("x_axis")?);
-                let start = number(get("start")?).unwrap_or_else(|| S::num(0.0));
-                let end = number(get("end")?).unwrap_or_else(|| start.add(&S::pi().mul(&S::num(2.0))));
-                Ok(FrameFields { center, normal, x_axis, start, end })
-            };
+        let frame = |get: &mut Lookup<'_, S>| -> Result<FrameFields<S>, SpecError> {
+            let center = vector(get("center")?).unwrap_or_else(zero);
+            let normal = vector(get("normal")?).unwrap_or_else(|| [S::num(0.0), S::num(0.0), S::num(1.0)]);
+            let x_axis = vector(get("x_axis")?);
+            let start = number(get("start")?).unwrap_or_else(|| S::num(0.0));
+            let end = number(get("end")?).unwrap_or_else(|| start.add(&S::pi().mul(&S::num(2.0))));
+            Ok(FrameFields { center, normal, x_axis, start, end })
+        };
         Ok(match shape {
             Shape::Line => Pattern::Line {
                 from: vector(get("from")?).unwrap_or_else(zero),
