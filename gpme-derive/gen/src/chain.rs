@@ -140,6 +140,7 @@ fn lower_unchecked(a: &mut Arena, env: &Env, e: &Expr) -> Id {
         Expr::Num(n, _) => a.num(*n),
         Expr::Pi(_) => a.float(std::f64::consts::PI),
         Expr::Time(_) => a.sym("t", SymKind::Time),
+        Expr::PathParam(_) => a.sym("s", SymKind::Path(0)),
         Expr::Param(p, _) => env.syms.params.get(p.index()).copied().unwrap_or_else(|| a.zero()),
         Expr::Coord(c, _) => env.syms.q.get(c.index()).copied().unwrap_or_else(|| a.zero()),
         Expr::PointCoord(p, axis, _) => match env.points.get(p.index()) {

@@ -59,6 +59,13 @@ pub(super) fn constraint_terms(
             let one = a.one();
             all.push((t, one, None));
         }
+        // s(t) of the timed patterns: rate s', and s'' as its drift (what of its second
+        // derivative does not multiply qdd: all of it).
+        if let Some(s) = a.find_sym(&SymKind::Path(0)) {
+            let ds = a.sym("ds", SymKind::Path(1));
+            let dds = a.sym("dds", SymKind::Path(2));
+            all.push((s, ds, Some(dds)));
+        }
         let grad: Vec<Id> = all.iter().map(|v| differ.diff(a, f, v.0)).collect();
         let mut row = vec![a.zero(); n];
         let mut b_terms = Vec::new();
@@ -91,7 +98,12 @@ pub(super) fn constraint_terms(
         for (i, slot) in row.iter_mut().enumerate() {
             *slot = a.add2(*slot, grad[base + i]);
         }
-        let ft = if all.len() > base + n { grad[base + n] } else { a.zero() };
+        // dPhi/dt at fixed q: the explicit time and the path parameter's rate.
+        let mut ft = a.zero();
+        for (u, (_, rate, _)) in all.iter().enumerate().skip(base + n) {
+            let term = a.mul2(grad[u], *rate);
+            ft = a.add2(ft, term);
+        }
         let b = a.add(&b_terms);
         let mut memo = HashMap::new();
         phi.push(a.substitute(f, &subst, &mut memo));

@@ -28,6 +28,9 @@ fn sym_tokens(model: &Model, kind: &SymKind) -> TokenStream {
             None => quote! { 0.0f64 },
         },
         SymKind::Time => quote! { t },
+        SymKind::Path(0) => quote! { path.s },
+        SymKind::Path(1) => quote! { path.ds },
+        SymKind::Path(_) => quote! { path.dds },
         // Placeholders are substituted before emission; nothing reaches here.
         SymKind::Placeholder(_) => quote! { 0.0f64 },
     }
@@ -78,13 +81,15 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
             "coriolis" => quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], out: &mut [f64; N]) },
             "gravity" => quote! { (p: &Params, q: &[f64; N], out: &mut [f64; N]) },
             "terms" => {
-                quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, out: &mut ::gpme::runtime::Terms<N, M>) }
+                quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, path: &::gpme::runtime::PathParameter, out: &mut ::gpme::runtime::Terms<N, M>) }
             }
-            "constraints" => quote! { (p: &Params, q: &[f64; N], t: f64, out: &mut [f64; M]) },
+            "constraints" => quote! { (p: &Params, q: &[f64; N], t: f64, path: &::gpme::runtime::PathParameter, out: &mut [f64; M]) },
             "constraint_jacobian" => {
-                quote! { (p: &Params, q: &[f64; N], t: f64, a: &mut [[f64; N]; M], phi_t: &mut [f64; M]) }
+                quote! { (p: &Params, q: &[f64; N], t: f64, path: &::gpme::runtime::PathParameter, a: &mut [[f64; N]; M], phi_t: &mut [f64; M]) }
             }
-            "constraint_bias" => quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, out: &mut [f64; M]) },
+            "constraint_bias" => {
+                quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, path: &::gpme::runtime::PathParameter, out: &mut [f64; M]) }
+            }
             "kinetic_energy" => quote! { (p: &Params, q: &[f64; N], qd: &[f64; N]) -> f64 },
             "potential_energy" => quote! { (p: &Params, q: &[f64; N]) -> f64 },
             "inverse_dynamics" => {
@@ -160,6 +165,21 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
         MassAlgorithm::NewtonEulerColumns => "Newton-Euler columns",
     };
     let last_origin = last_frame_origin(model, eq);
+    let tasks = &model.tasks;
+    let time_law = match &model.time_law {
+        None => quote! { ::core::option::Option::None },
+        Some(l) => {
+            let t = Literal::f64_suffixed(l.duration);
+            let (fa, fj) = (Literal::f64_suffixed(l.accel_fraction), Literal::f64_suffixed(l.jerk_fraction));
+            let law = match l.kind {
+                "trapezoidal" => quote! { Trapezoidal { duration: #t, accel_fraction: #fa } },
+                "quintic" => quote! { Quintic { duration: #t } },
+                "cycloidal" => quote! { Cycloidal { duration: #t } },
+                _ => quote! { SCurve { duration: #t, accel_fraction: #fa, jerk_fraction: #fj } },
+            };
+            quote! { ::core::option::Option::Some(::gpme::runtime::TimeLaw::#law) }
+        }
+    };
     let params_doc =
         format!("Parameters of `{name_str}` (defaults as declared); all other constants are folded into the code.");
 
@@ -180,9 +200,29 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
                 fn default() -> Self { Params { #(#pnames: #pdefaults,)* } }
             }
 
-            /// The model: its parameters, and through [`::gpme::runtime::Model`] its dynamics.
-            #[derive(Clone, Copy, Debug, Default, PartialEq)]
-            pub struct Model { pub params: Params }
+            /// The model: its parameters and the time law of its timed patterns, and through
+            /// [`::gpme::runtime::Model`] its dynamics.
+            #[derive(Clone, Copy, Debug, PartialEq)]
+            pub struct Model {
+                pub params: Params,
+                /// Moves `s` of the timed patterns (`None` when the model has none).
+                pub time_law: ::core::option::Option<::gpme::runtime::TimeLaw>,
+            }
+
+            impl ::core::default::Default for Model {
+                fn default() -> Self { Model { params: Params::default(), time_law: INFO.time_law } }
+            }
+
+            impl Model {
+                /// `s` and its rates at `t` (zero for a model without timed patterns).
+                #[inline]
+                pub fn path(&self, t: f64) -> ::gpme::runtime::PathParameter {
+                    match &self.time_law {
+                        ::core::option::Option::Some(l) => l.at(t),
+                        ::core::option::Option::None => ::gpme::runtime::PathParameter::default(),
+                    }
+                }
+            }
 
             /// Static description, operation counts and equations of this model.
             pub static INFO: ::gpme::runtime::ModelInfo = ::gpme::runtime::ModelInfo {
@@ -197,8 +237,8 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
                 independent: &[#(#indep),*],
                 dependent: &[#(#dep),*],
                 tip: #tip_info,
-                tasks: &[],
-                time_law: None,
+                tasks: &[#(#tasks),*],
+                time_law: #time_law,
                 mass_algorithm: #mass_alg,
                 ops: &[#(#ops_items),*],
                 equations: #text,
@@ -214,13 +254,23 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
                 fn set_param(&mut self, name: &str, value: f64) -> ::core::result::Result<(), ::gpme::runtime::UnknownParam> {
                     match name {
                         #(#pstrs => { self.params.#pnames = value; Ok(()) })*
-                        _ => { let _ = value; Err(::gpme::runtime::UnknownParam) }
+                        _ => match &mut self.time_law {
+                            ::core::option::Option::Some(l) => l.set_param(name, value),
+                            ::core::option::Option::None => { let _ = value; Err(::gpme::runtime::UnknownParam) }
+                        },
                     }
                 }
                 fn param(&self, name: &str) -> ::core::option::Option<f64> {
                     match name {
                         #(#pstrs => Some(self.params.#pnames),)*
-                        _ => None,
+                        _ => self.time_law.and_then(|l| l.param(name)),
+                    }
+                }
+                fn time_law(&self) -> ::core::option::Option<::gpme::runtime::TimeLaw> { self.time_law }
+                fn set_time_law(&mut self, law: ::gpme::runtime::TimeLaw) -> ::core::result::Result<(), ::gpme::runtime::Untimed> {
+                    match &mut self.time_law {
+                        ::core::option::Option::Some(l) => { *l = law; Ok(()) }
+                        ::core::option::Option::None => Err(::gpme::runtime::Untimed),
                     }
                 }
                 #[inline] fn transforms(&self, q: &[f64; N], out: &mut [[[f64; 4]; 4]; N]) {
@@ -230,10 +280,10 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
                 #[inline] fn mass_matrix(&self, q: &[f64; N], out: &mut [[f64; N]; N]) { mass_matrix(&self.params, q, out) }
                 #[inline] fn coriolis(&self, q: &[f64; N], qd: &[f64; N], out: &mut [f64; N]) { coriolis(&self.params, q, qd, out) }
                 #[inline] fn gravity(&self, q: &[f64; N], out: &mut [f64; N]) { gravity(&self.params, q, out) }
-                #[inline] fn terms(&self, q: &[f64; N], qd: &[f64; N], t: f64, out: &mut ::gpme::runtime::Terms<N, M>) { terms(&self.params, q, qd, t, out) }
-                #[inline] fn constraints(&self, q: &[f64; N], t: f64, out: &mut [f64; M]) { constraints(&self.params, q, t, out) }
-                #[inline] fn constraint_jacobian(&self, q: &[f64; N], t: f64, a: &mut [[f64; N]; M], phi_t: &mut [f64; M]) { constraint_jacobian(&self.params, q, t, a, phi_t) }
-                #[inline] fn constraint_bias(&self, q: &[f64; N], qd: &[f64; N], t: f64, out: &mut [f64; M]) { constraint_bias(&self.params, q, qd, t, out) }
+                #[inline] fn terms(&self, q: &[f64; N], qd: &[f64; N], t: f64, out: &mut ::gpme::runtime::Terms<N, M>) { terms(&self.params, q, qd, t, &self.path(t), out) }
+                #[inline] fn constraints(&self, q: &[f64; N], t: f64, out: &mut [f64; M]) { constraints(&self.params, q, t, &self.path(t), out) }
+                #[inline] fn constraint_jacobian(&self, q: &[f64; N], t: f64, a: &mut [[f64; N]; M], phi_t: &mut [f64; M]) { constraint_jacobian(&self.params, q, t, &self.path(t), a, phi_t) }
+                #[inline] fn constraint_bias(&self, q: &[f64; N], qd: &[f64; N], t: f64, out: &mut [f64; M]) { constraint_bias(&self.params, q, qd, t, &self.path(t), out) }
                 fn point(&self, k: usize, q: &[f64; N], qd: &[f64; N], out: &mut ::gpme::runtime::PointKinematics<N>) {
                     let p = &self.params;
                     match k {

@@ -37,6 +37,9 @@ pub enum SymKind {
     Param(usize),
     /// Time `t`.
     Time,
+    /// The path parameter of timed patterns and its rates: `s` (0), `s'` (1), `s''` (2), the
+    /// fields of the runtime's `PathParameter`.
+    Path(u8),
     /// A stand-in for a point coordinate while constraints are differentiated by the chain rule;
     /// always substituted away before emission.
     Placeholder(usize),

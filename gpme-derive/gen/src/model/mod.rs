@@ -14,11 +14,13 @@ use syn::Ident;
 mod constants;
 mod physics;
 mod resolve;
+mod task;
 mod validate;
 
 pub use constants::{MAX_CONSTANT, MAX_EXPONENT};
 pub use physics::inertia_problem;
 pub use resolve::{suggest, FUNCTIONS};
+pub use task::TimeLawDef;
 pub use validate::validate;
 
 macro_rules! ids {
@@ -95,6 +97,8 @@ pub enum Expr {
     Pi(Span),
     /// Time `t` (constraints only).
     Time(Span),
+    /// The path parameter `s(t)` of timed patterns, moved by the model's time law.
+    PathParam(Span),
     Param(ParamId, Span),
     /// A coordinate (constraints only).
     Coord(CoordId, Span),
@@ -114,6 +118,7 @@ impl Expr {
             Expr::Num(_, s)
             | Expr::Pi(s)
             | Expr::Time(s)
+            | Expr::PathParam(s)
             | Expr::Param(_, s)
             | Expr::Coord(_, s)
             | Expr::PointCoord(_, _, s)
@@ -203,6 +208,10 @@ pub struct Model {
     pub dependent: Vec<CoordId>,
     /// The point the constraints refer to first: the tip of a programmed motion.
     pub tip: Option<PointId>,
+    /// One line per task constraint (`"path: E follows line (timed)"`).
+    pub tasks: Vec<String>,
+    /// The law that moves `s` of the timed patterns.
+    pub time_law: Option<TimeLawDef>,
 }
 
 #[cfg(test)]

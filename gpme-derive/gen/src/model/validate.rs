@@ -5,7 +5,8 @@ use super::physics::inertia_problem;
 use super::resolve::{angle, non_finite, suggest, vec3, zero, Ctxt, Fields, Names, Scope};
 use super::{Constraint, Convention, Coord, CoordId, Expr, JointKind, Link, LinkId, Model, Param, Point};
 use crate::num::Num;
-use crate::syntax::{Decl, Ex, Unit, Value};
+use super::task::{self, TaskCx};
+use crate::syntax::{ConstraintBody, Decl, Ex, Mode, Unit, Value};
 use proc_macro2::Span;
 use std::collections::BTreeMap;
 use syn::Ident;
@@ -230,10 +231,47 @@ pub fn validate(d: Decl) -> syn::Result<Model> {
         points.push(Point { name: p.name.clone(), link: LinkId::new(k.saturating_sub(1)), position });
     }
     let mut constraints = Vec::new();
+    let (mut tasks, mut tip, mut timed) = (Vec::new(), None, None);
+    let tcx = TaskCx { names: &names, params: &params, links: d.links.len() };
     for c in &d.constraints {
-        let lhs = names.resolve(&mut cx, &c.lhs, Scope::Constraint);
-        let rhs = names.resolve(&mut cx, &c.rhs, Scope::Constraint);
-        constraints.push(Constraint { name: c.name.clone(), lhs, rhs });
+        match &c.body {
+            ConstraintBody::Equation { lhs, rhs } => {
+                let lhs = names.resolve(&mut cx, lhs, Scope::Constraint);
+                let rhs = names.resolve(&mut cx, rhs, Scope::Constraint);
+                tip = tip.or_else(|| lhs.first_point().or_else(|| rhs.first_point()));
+                constraints.push(Constraint { name: c.name.clone(), lhs, rhs });
+            }
+            ConstraintBody::Path(p) => {
+                let (eqs, point, line) = task::lower_path(&mut cx, &tcx, &c.name, p);
+                if p.mode == Mode::Timed {
+                    timed = timed.or(Some(p.mode_kw.span()));
+                }
+                tip = tip.or(point);
+                constraints.extend(eqs);
+                tasks.push(line);
+            }
+            ConstraintBody::Axis(a) => {
+                let (pts, eqs, line) = task::lower_axis(&mut cx, &tcx, &c.name, a, points.len());
+                for p in &pts {
+                    declare(&mut cx, &p.name, "point (of a held axis)");
+                }
+                points.extend(pts);
+                constraints.extend(eqs);
+                tasks.push(line);
+            }
+        }
+    }
+    let time_law = d.time_law.as_ref().and_then(|t| task::time_law(&mut cx, t));
+    match (&d.time_law, timed) {
+        (None, Some(span)) => cx.error(
+            span,
+            "a timed pattern moves along its curve by a time law: declare one, e.g. `time_law: quintic { T: 1.0 };`",
+        ),
+        (Some(t), None) => cx.error(
+            t.kw.span(),
+            "a time law moves timed patterns (`P follows SHAPE { .. }`), and this model has none: remove it",
+        ),
+        _ => {}
     }
 
     let n = d.coordinates.len();
@@ -281,7 +319,6 @@ pub fn validate(d: Decl) -> syn::Result<Model> {
         }
     };
     let dependent = (0..n).map(CoordId::new).filter(|i| !independent.contains(i)).collect();
-    let tip = constraints.iter().find_map(|c| c.lhs.first_point().or_else(|| c.rhs.first_point()));
     let model = Model {
         attrs: d.attrs,
         vis: d.vis,
@@ -296,6 +333,8 @@ pub fn validate(d: Decl) -> syn::Result<Model> {
         independent,
         dependent,
         tip,
+        tasks,
+        time_law,
     };
     // Numbers only once every name resolved: lower everything once, as the later stages will.
     if !cx.has_errors() {

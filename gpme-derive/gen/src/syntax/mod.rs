@@ -2,6 +2,10 @@
 //!
 //! Nothing is resolved here; names stay `Ident`s so that later stages can point at them.
 
+mod task;
+
+pub use task::{AxisDecl, Mode, PathDecl, TimeLawDecl};
+
 use crate::num::Num;
 use proc_macro2::Span;
 use syn::parse::{Parse, ParseStream};
@@ -292,12 +296,22 @@ pub struct PointDecl {
     pub span: Span,
 }
 
-/// `constraint ellipse: lhs = rhs`
+/// `constraint NAME: BODY;`
 #[derive(Clone, Debug)]
 pub struct ConstraintDecl {
     pub name: Ident,
-    pub lhs: Ex,
-    pub rhs: Ex,
+    pub body: ConstraintBody,
+}
+
+/// What a constraint says.
+#[derive(Clone, Debug)]
+pub enum ConstraintBody {
+    /// `lhs = rhs`
+    Equation { lhs: Ex, rhs: Ex },
+    /// `E follows SHAPE { .. }` or `E on SHAPE { .. }`
+    Path(PathDecl),
+    /// `link K AXIS along [x, y, z]`
+    Axis(AxisDecl),
 }
 
 /// `name: value` settings at the top of a declaration (`convention`, `gravity`).
@@ -320,6 +334,7 @@ pub struct Decl {
     pub points: Vec<PointDecl>,
     pub constraints: Vec<ConstraintDecl>,
     pub independent: Option<(Ident, Vec<Ident>)>,
+    pub time_law: Option<TimeLawDecl>,
     pub body_span: Span,
 }
 
@@ -331,8 +346,8 @@ fn ident_list(input: ParseStream) -> syn::Result<Vec<Ident>> {
 }
 
 const SECTIONS: &str = "`convention:`, `gravity:`, `params { .. }`, `coordinates { .. }`, `link revolute { .. }`, \
-                        `link prismatic { .. }`, `point NAME: link K, [x, y, z];`, `constraint NAME: lhs = rhs;` or \
-                        `independent { .. }`";
+                        `link prismatic { .. }`, `point NAME: link K, [x, y, z];`, `constraint NAME: lhs = rhs;`, \
+                        `constraint NAME: P follows SHAPE { .. };`, `time_law: KIND { T: .. };` or `independent { .. }`";
 
 impl Parse for Decl {
     fn parse(input: ParseStream) -> syn::Result<Decl> {
@@ -358,6 +373,7 @@ impl Parse for Decl {
             points: vec![],
             constraints: vec![],
             independent: None,
+            time_law: None,
             body_span: brace.span.join(),
         };
         let input = &body;
@@ -409,17 +425,28 @@ impl Parse for Decl {
                 "constraint" => {
                     let name: Ident = input.parse()?;
                     input.parse::<Token![:]>()?;
-                    let lhs = parse_expr(input)?;
-                    input.parse::<Token![=]>().map_err(|e| {
-                        syn::Error::new(
-                            e.span(),
-                            "a constraint is an equation: write `lhs = rhs;`, e.g. `E.z - z_a = 0;`",
-                        )
-                    })?;
-                    let rhs = parse_expr(input)?;
+                    let body = if task::is_task(input) {
+                        if input.peek(Ident) && input.fork().parse::<Ident>().is_ok_and(|k| k == "link") {
+                            ConstraintBody::Axis(task::parse_axis(input)?)
+                        } else {
+                            ConstraintBody::Path(task::parse_path(input)?)
+                        }
+                    } else {
+                        let lhs = parse_expr(input)?;
+                        input.parse::<Token![=]>().map_err(|e| {
+                            syn::Error::new(
+                                e.span(),
+                                "a constraint is an equation `lhs = rhs;` (e.g. `E.z - z_a = 0;`) or a task \
+                                 (`E follows line { .. };`, `E on circle { .. };`, `link 6 z along [0, 0, -1];`)",
+                            )
+                        })?;
+                        let rhs = parse_expr(input)?;
+                        ConstraintBody::Equation { lhs, rhs }
+                    };
                     input.parse::<Token![;]>()?;
-                    d.constraints.push(ConstraintDecl { name, lhs, rhs });
+                    d.constraints.push(ConstraintDecl { name, body });
                 }
+                "time_law" if input.peek(Token![:]) => d.time_law = Some(task::parse_time_law(kw, input)?),
                 _ if input.peek(Token![:]) => {
                     input.parse::<Token![:]>()?;
                     let value = parse_value(input)?;
