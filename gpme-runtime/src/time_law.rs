@@ -331,4 +331,51 @@ mod tests {
             assert_eq!(law.validate(), Err(err), "{law:?}");
         }
     }
+
+    #[test]
+    fn every_kind_round_trips_through_its_name_and_its_numbers() {
+        for kind in TimeLaw::KINDS {
+            let law = TimeLaw::of_kind(kind, 0.8).unwrap();
+            assert_eq!(law.kind(), kind);
+            assert_eq!(law.duration(), 0.8);
+            law.validate().unwrap();
+            assert_eq!(law.param_names()[0], "T");
+            for (k, name) in law.param_names().iter().enumerate() {
+                let mut changed = law;
+                let v = 0.1 + 0.05 * k as f64;
+                changed.set_param(name, v).unwrap();
+                assert_eq!(changed.param(name), Some(v), "{kind}.{name}");
+                assert_eq!(changed.kind(), kind);
+                // Only that number changed.
+                for other in law.param_names().iter().filter(|o| *o != name) {
+                    assert_eq!(changed.param(other), law.param(other), "{kind}: setting {name} changed {other}");
+                }
+            }
+        }
+        assert_eq!(TimeLaw::of_kind("cycloid", 1.0), None);
+    }
+
+    #[test]
+    fn a_number_a_kind_does_not_have_is_refused_and_reads_as_none() {
+        let names = ["T", "accel_fraction", "jerk_fraction", "t", "duration"];
+        for kind in TimeLaw::KINDS {
+            let law = TimeLaw::of_kind(kind, 1.0).unwrap();
+            for name in names.iter().filter(|n| !law.param_names().contains(n)) {
+                let mut l = law;
+                assert_eq!(l.set_param(name, 0.3), Err(crate::UnknownParam), "{kind}.{name}");
+                assert_eq!((l, l.param(name)), (law, None), "{kind}.{name}");
+            }
+        }
+    }
+
+    #[test]
+    fn set_param_leaves_the_check_to_validate() {
+        let mut law = TimeLaw::of_kind("s_curve", 1.0).unwrap();
+        law.set_param("jerk_fraction", 0.9).unwrap();
+        assert_eq!(law.validate(), Err(TimeLawError::JerkFraction));
+        law.set_param("jerk_fraction", 0.5).unwrap();
+        law.set_param("T", -2.0).unwrap();
+        assert_eq!(law.validate(), Err(TimeLawError::Duration));
+        assert_eq!(TimeLawError::Duration.to_string(), "the duration T must be a finite number of seconds > 0");
+    }
 }
