@@ -53,6 +53,10 @@ struct StudyArgs {
     /// Set a model parameter, NAME=VALUE (repeatable).
     #[arg(long = "param", value_name = "NAME=VALUE")]
     params: Vec<String>,
+    /// The time law of a timed model's patterns (`gpme patterns` lists the kinds); keeps the
+    /// law's duration, which `--param T=S` sets.
+    #[arg(long, value_name = "KIND")]
+    time_law: Option<String>,
     /// Default: the data file's `integration.stabilisation`, else none.
     #[arg(long, value_enum)]
     stabilize: Option<Stabilize>,
@@ -154,6 +158,7 @@ fn options(a: StudyArgs, limits: Option<&str>) -> Result<simulate::Options, Fail
     });
     (o.t_end, o.h, o.vibration, o.vibration_from) = (a.t_end, a.h, a.vibration, a.vibration_from);
     o.vibration_min_frequency = a.vibration_min_frequency;
+    o.time_law = a.time_law;
     o.stabilization = a.stabilize.map(|s| match s {
         Stabilize::None => Stabilization::None,
         Stabilize::Baumgarte => BAUMGARTE,

@@ -1,6 +1,6 @@
 //! The `gpme` tool as a library: one module per command under [`commands`], and what they share:
 //! the model-file loader ([`model_file`]), the choice of a compiled model or a model file
-//! ([`select`]), the paper's study ([`study`]), runs with their sizes erased ([`trajectory`]),
+//! ([`select`]), the paper's study ([`study`]), runs with their sizes erased ([`trajectory`]), a timed model's law at run time ([`time_law`]),
 //! their analyses ([`analysis`], [`modes`], [`limits`]), and what is written ([`report`], [`output`],
 //! [`plots`]). `main.rs` only calls [`cli::main`].
 
@@ -17,6 +17,7 @@ pub mod report;
 pub mod rng;
 pub mod select;
 pub mod study;
+pub mod time_law;
 pub mod trajectory;
 
 /// A failure of the tool: one readable line (the CLI prints it and exits with 2).

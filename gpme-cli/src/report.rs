@@ -1,7 +1,7 @@
 //! A study's results: per case the trajectory and its analyses; `report.json` and the summary
 //! table printed on the terminal.
 
-use gpme::runtime::Settings;
+use gpme::runtime::{Settings, TimeLaw};
 use serde_json::{json, Value};
 
 use crate::analysis::{Feasibility, Vibration};
@@ -36,6 +36,8 @@ pub struct Study {
     /// The programmed ellipse `(a, b)` and height of the tip, when the model has them.
     pub ellipse: Option<(f64, f64)>,
     pub height: Option<f64>,
+    /// The time law of the timed patterns as run (after `--time-law` and `--param`).
+    pub time_law: Option<TimeLaw>,
     pub tip: Option<usize>,
     pub vibration_coordinates: Vec<usize>,
     pub vibration_from: f64,
@@ -94,6 +96,11 @@ impl Study {
                 "stabilization": format!("{:?}", self.settings.stabilization),
                 "integrator": "RK4, fixed step",
             },
+            "time_law": self.time_law.map(|l| {
+                let params: serde_json::Map<String, Value> =
+                    l.param_names().iter().map(|n| (n.to_string(), json!(l.param(n)))).collect();
+                json!({ "kind": l.kind(), "params": params })
+            }),
             "vibration_from_s": self.vibration_from,
             "vibration_min_frequency_hz": self.vibration_min_frequency,
             "notes": self.notes,
@@ -115,6 +122,9 @@ impl Study {
                 self.model, self.settings.h, self.settings.t_end, self.settings.stabilization
             ),
         );
+        if let Some(law) = &self.time_law {
+            w(&mut s, format!("time law: {}", crate::time_law::describe(law)));
+        }
         for n in &self.notes {
             w(&mut s, format!("note: {n}"));
         }

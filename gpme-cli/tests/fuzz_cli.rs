@@ -174,6 +174,7 @@ fn random_flag_lists_exit_0_1_or_2_and_leave_all_or_nothing() {
         ("--vibration-min-freq", &["10", "0", "-5"]),
         ("--lugre-mu", &["printed", "swapped", "both"]),
         ("--limits", &["LIMITS", "/nonexistent.toml"]),
+        ("--time-law", &["quintic", "cycloid", ""]),
     ];
     let mut rng = Rng::new(7);
     let mut seen = [0; 3];

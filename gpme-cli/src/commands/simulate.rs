@@ -4,11 +4,11 @@
 use std::io::IsTerminal;
 use std::time::Instant;
 
-use gpme::runtime::Settings;
 use gpme::runtime::{
     consistent_initial_state, Drive, JointKind, Model, ModelInfo, Problem, Profile, Recorder, Sample, Simulation,
     Stabilization, VecRecorder,
 };
+use gpme::runtime::{Settings, TimeLaw};
 
 use crate::analysis::{feasibility, vibration};
 use crate::limits::{Limits, Violation};
@@ -16,6 +16,7 @@ use crate::model_file::{FrictionChoice, ModelFile, Setup};
 use crate::names::did_you_mean;
 use crate::report::{CaseResult, Study};
 use crate::select::{self, Job, Source};
+use crate::time_law;
 use crate::trajectory::Trajectory;
 use crate::{fail, ToolError};
 
@@ -29,6 +30,8 @@ pub struct Options {
     pub t_end: Option<f64>,
     pub h: Option<f64>,
     pub params: Vec<(String, f64)>,
+    /// `--time-law KIND`: the law of a timed model's patterns, applied before `params`.
+    pub time_law: Option<String>,
     /// `None`: the data file's (`integration.stabilisation`), else none.
     pub stabilization: Option<Stabilization>,
     /// Coordinates whose vibration is analysed (default: psi3, else the last coordinate).
@@ -53,6 +56,7 @@ impl Options {
             t_end: None,
             h: None,
             params: vec![],
+            time_law: None,
             stabilization: None,
             vibration: vec![],
             vibration_from: None,
@@ -108,31 +112,62 @@ fn check_positive(name: &str, v: Option<f64>) -> Result<(), ToolError> {
     }
 }
 
-/// The settable parameters, for messages.
-fn param_list(info: &ModelInfo) -> String {
-    if info.params.is_empty() {
+/// The settable parameters, for messages: the declared ones and the time law's numbers.
+fn param_list(info: &ModelInfo, law: Option<TimeLaw>) -> String {
+    let mut parts = Vec::new();
+    if !info.params.is_empty() {
+        parts.push(info.params.iter().map(|p| p.name).collect::<Vec<_>>().join(", "));
+    }
+    if let Some(law) = law {
+        parts.push(format!("its time law's {}", law.param_names().join(", ")));
+    }
+    if parts.is_empty() {
         "it has none: all its constants are folded at compile time".into()
     } else {
-        let names: Vec<&str> = info.params.iter().map(|p| p.name).collect();
-        format!("its parameters are {} (every other constant is folded at compile time)", names.join(", "))
+        format!("its parameters are {} (every other constant is folded at compile time)", parts.join(" and "))
     }
 }
 
+/// `--time-law`, then every `--param` (a time law's numbers go to the law, the rest to the
+/// model; a model file has only its law's), then the law is checked as a whole.
 fn set_params<const N: usize, const M: usize, Mo: Model<N, M>>(
     model: &mut Mo,
-    params: &[(String, f64)],
-) -> Result<(), ToolError> {
+    opts: &Options,
+    source: Source,
+) -> Result<Option<TimeLaw>, ToolError> {
     let info = model.info();
-    for (name, value) in params {
+    if let Some(kind) = &opts.time_law {
+        time_law::choose(model, kind)?;
+    }
+    let compiled = matches!(source, Source::Compiled(_));
+    for (name, value) in &opts.params {
         if !value.is_finite() {
             return fail(format!("--param {name}: the value must be finite, not {value}"));
         }
-        if model.set_param(name, *value).is_err() {
-            let hint = did_you_mean(name, info.params.iter().map(|p| p.name));
-            return fail(format!("`{name}` is not a parameter of {}{hint}; {}", info.name, param_list(info)));
+        let set = if time_law::has_param(model, name) {
+            time_law::set_param(model, name, *value)
+        } else {
+            compiled && model.set_param(name, *value).is_ok()
+        };
+        if set {
+            continue;
         }
+        let law = model.time_law();
+        let laws = law.iter().flat_map(|l| l.param_names().iter().copied());
+        return match (compiled, law) {
+            (false, None) => fail(format!("--param {name}: a model file has no parameters (edit the file instead)")),
+            (false, Some(law)) => fail(format!(
+                "--param {name}: a model file's only parameters are its time law's {}{} (edit the file for the rest)",
+                law.param_names().join(", "),
+                did_you_mean(name, laws)
+            )),
+            (true, _) => {
+                let hint = did_you_mean(name, info.params.iter().map(|p| p.name).chain(laws));
+                fail(format!("`{name}` is not a parameter of {}{hint}; {}", info.name, param_list(info, law)))
+            }
+        };
     }
-    Ok(())
+    time_law::validate(model, &opts.params)
 }
 
 /// Runs a study of `model` (already parametrised) with `setup`.
@@ -279,6 +314,7 @@ fn run_study<const N: usize, const M: usize, Mo: Model<N, M>>(
         cases,
         ellipse,
         height,
+        time_law: model.time_law(),
         tip: info.tip.or(if info.points.is_empty() { None } else { Some(0) }),
         vibration_coordinates: vib,
         vibration_from,
@@ -302,10 +338,14 @@ pub fn simulate(opts: &Options) -> Result<Study, ToolError> {
             return fail(format!("--vibration-from must be a finite time >= 0, not {t}"));
         }
     }
+    if let Some(kind) = &opts.time_law {
+        time_law::check_kind(kind)?;
+    }
     select::run(&opts.model, StudyJob(opts))
 }
 
-struct StudyJob<'a>(&'a Options);
+/// A study as a [`Job`] (the tests run it on models of their own).
+pub(crate) struct StudyJob<'a>(pub(crate) &'a Options);
 
 impl Job for StudyJob<'_> {
     type Output = Study;
@@ -315,14 +355,7 @@ impl Job for StudyJob<'_> {
         file: &ModelFile,
         source: Source,
     ) -> Result<Study, ToolError> {
-        match source {
-            Source::File => {
-                if let Some((name, _)) = self.0.params.first() {
-                    return fail(format!("--param {name}: a model file has no parameters (edit the file instead)"));
-                }
-            }
-            Source::Compiled(_) => set_params(&mut model, &self.0.params)?,
-        }
+        set_params(&mut model, self.0, source)?;
         let setup = file.setup::<N>().map_err(|e| ToolError(format!("{}: {e}", model.info().name)))?;
         run_study(&model, setup, self.0)
     }
