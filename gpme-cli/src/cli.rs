@@ -7,7 +7,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use gpme::runtime::Stabilization;
 use gpme_models::registry;
 
-use crate::commands::{bench, equations, eval, list, simulate};
+use crate::commands::{bench, equations, eval, list, patterns, simulate};
 use crate::limits::Limits;
 use crate::model_file::{FrictionChoice, BAUMGARTE};
 use crate::names::unknown_model;
@@ -108,8 +108,10 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Name the compiled models.
+    /// Name the compiled models, with their task patterns and time laws.
     List,
+    /// The task patterns, their fields and modes, the orientation constraint and the time laws.
+    Patterns,
     /// Evaluate every term at the states of a JSON file and print them as JSON.
     Eval {
         /// A compiled model's name, or a model file in the schema of models/data/*.json.
@@ -221,6 +223,7 @@ fn run(cli: Cli) -> Result<(), Fail> {
             emit(&bench::text(&model, &b, json))?;
         }
         Command::List => emit(&list::text())?,
+        Command::Patterns => emit(&patterns::text())?,
         Command::Eval { model, states, numeric } => emit(&eval::run(&model, &states, numeric)?)?,
         Command::Equations { model, latex } => emit(&equations::text(&model, latex)?)?,
     }

@@ -119,3 +119,52 @@ fn bad_input_is_one_line_and_exit_2() {
         assert!(err.contains(expect), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn patterns_lists_every_shape_field_and_time_law_of_the_tables() {
+    use gpme::runtime::pattern::SHAPES;
+    use gpme::runtime::TimeLaw;
+    let (code, out, err) = gpme(&["patterns"]);
+    assert_eq!(code, 0, "{err}");
+    for shape in &SHAPES {
+        assert!(out.contains(&format!("{}: {}", shape.name, shape.about)), "{} missing:\n{out}", shape.name);
+        // Each field's row, after the shape's heading: its name, unit and default (or "required").
+        let section = out.split(&format!("{}: ", shape.name)).nth(1).unwrap();
+        for f in shape.fields {
+            let row = section.lines().find(|l| l.split_whitespace().next() == Some(f.name));
+            let row = row.unwrap_or_else(|| panic!("{}.{} missing:\n{out}", shape.name, f.name));
+            assert!(row.contains(f.unit) && row.contains(f.default.unwrap_or("required")), "{row}");
+            assert!(row.ends_with(f.about), "{row}");
+        }
+    }
+    for kind in TimeLaw::KINDS {
+        let section = out.split(&format!("  {kind}: ")).nth(1).unwrap_or_else(|| panic!("{kind} missing:\n{out}"));
+        let law = TimeLaw::of_kind(kind, 1.0).unwrap();
+        for name in law.param_names() {
+            assert!(section.lines().any(|l| l.split_whitespace().next() == Some(name)), "{kind}.{name}:\n{out}");
+        }
+    }
+    for mode in ["E follows SHAPE {..}", "E on SHAPE {..}", "link L AXIS along [x, y, z]"] {
+        assert!(out.contains(mode), "{mode}:\n{out}");
+    }
+}
+
+#[test]
+fn a_time_law_flag_is_refused_in_one_line_where_it_cannot_apply() {
+    let limits = states_file("limits", "[joints.psi1]\nvelocity = 10\n");
+    let cases: [(&[&str], &str); 3] = [
+        (
+            &["simulate", "paper_4link", "--time-law", "cycloid"],
+            "--time-law: `cycloid` is not a time law; did you mean `cycloidal`?",
+        ),
+        (&["check", "paper_4link", "--time-law", "quintic", "--limits", &limits], "paper_4link has no timed pattern"),
+        (&["simulate", "paper_4link", "--time-law", "quintic", "--t-end", "0.001"], "paper_4link has no timed pattern"),
+    ];
+    for (args, expect) in cases {
+        let (code, out, err) = gpme(args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(out.is_empty(), "{args:?} printed {out}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(expect), "{args:?}: {err}");
+    }
+}

@@ -4,4 +4,5 @@ pub mod bench;
 pub mod equations;
 pub mod eval;
 pub mod list;
+pub mod patterns;
 pub mod simulate;
