@@ -1,20 +1,53 @@
 //! `gpme list`: the compiled models, one line each.
 
+use gpme::runtime::ModelInfo;
 use gpme_models::registry;
 
-/// One line per compiled model: coordinates, constraints and the operations of its terms.
-pub fn text() -> String {
-    let mut text = String::new();
-    for e in registry::ENTRIES {
-        let info = e.info;
-        text += &format!(
-            "{:<12} {} coordinates ({}), {} constraints, M+h+g+A+b in {} operations\n",
-            e.name,
-            info.coordinates.len(),
-            info.coordinates.join(", "),
-            info.constraints.len(),
-            info.ops_of("terms").map_or(0, |o| o.total())
-        );
+use crate::time_law::describe;
+
+/// One model's line: coordinates, constraints, the operations of its terms, and its task
+/// patterns and time law when it declares them.
+fn line(name: &str, info: &ModelInfo) -> String {
+    let mut s = format!(
+        "{:<12} {} coordinates ({}), {} constraints, M+h+g+A+b in {} operations",
+        name,
+        info.coordinates.len(),
+        info.coordinates.join(", "),
+        info.constraints.len(),
+        info.ops_of("terms").map_or(0, |o| o.total())
+    );
+    if !info.tasks.is_empty() {
+        s += &format!("; tasks: {}", info.tasks.join(", "));
     }
-    text
+    if let Some(law) = &info.time_law {
+        s += &format!("; time law: {}", describe(law));
+    }
+    s.push('\n');
+    s
+}
+
+/// One line per compiled model.
+pub fn text() -> String {
+    registry::ENTRIES.iter().map(|e| line(e.name, e.info)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use gpme::runtime::TimeLaw;
+
+    use super::*;
+
+    #[test]
+    fn a_line_names_the_tasks_and_the_time_law() {
+        let plain = *registry::ENTRIES[0].info;
+        let timed = ModelInfo {
+            tasks: &["path: E follows line (timed)", "tool: link 4 z along [0, 0, 1]"],
+            time_law: Some(TimeLaw::Cycloidal { duration: 0.8 }),
+            ..plain
+        };
+        let l = line("timed", &timed);
+        assert!(l.ends_with("; tasks: path: E follows line (timed), tool: link 4 z along [0, 0, 1]; time law: cycloidal, T = 0.8 s\n"), "{l}");
+        assert!(!line("plain", &plain).contains("tasks"), "{}", line("plain", &plain));
+        assert_eq!(line("plain", &plain).lines().count(), 1);
+    }
 }
