@@ -7,7 +7,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use gpme::runtime::Stabilization;
 use gpme_models::registry;
 
-use crate::commands::{bench, equations, eval, list, simulate};
+use crate::commands::{bench, equations, eval, list, patterns, simulate};
 use crate::limits::Limits;
 use crate::model_file::{FrictionChoice, BAUMGARTE};
 use crate::names::unknown_model;
@@ -53,6 +53,10 @@ struct StudyArgs {
     /// Set a model parameter, NAME=VALUE (repeatable).
     #[arg(long = "param", value_name = "NAME=VALUE")]
     params: Vec<String>,
+    /// The time law of a timed model's patterns (`gpme patterns` lists the kinds); keeps the
+    /// law's duration, which `--param T=S` sets.
+    #[arg(long, value_name = "KIND")]
+    time_law: Option<String>,
     /// Default: the data file's `integration.stabilisation`, else none.
     #[arg(long, value_enum)]
     stabilize: Option<Stabilize>,
@@ -104,8 +108,10 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Name the compiled models.
+    /// Name the compiled models, with their task patterns and time laws.
     List,
+    /// The task patterns, their fields and modes, the orientation constraint and the time laws.
+    Patterns,
     /// Evaluate every term at the states of a JSON file and print them as JSON.
     Eval {
         /// A compiled model's name, or a model file in the schema of models/data/*.json.
@@ -154,6 +160,7 @@ fn options(a: StudyArgs, limits: Option<&str>) -> Result<simulate::Options, Fail
     });
     (o.t_end, o.h, o.vibration, o.vibration_from) = (a.t_end, a.h, a.vibration, a.vibration_from);
     o.vibration_min_frequency = a.vibration_min_frequency;
+    o.time_law = a.time_law;
     o.stabilization = a.stabilize.map(|s| match s {
         Stabilize::None => Stabilization::None,
         Stabilize::Baumgarte => BAUMGARTE,
@@ -216,6 +223,7 @@ fn run(cli: Cli) -> Result<(), Fail> {
             emit(&bench::text(&model, &b, json))?;
         }
         Command::List => emit(&list::text())?,
+        Command::Patterns => emit(&patterns::text())?,
         Command::Eval { model, states, numeric } => emit(&eval::run(&model, &states, numeric)?)?,
         Command::Equations { model, latex } => emit(&equations::text(&model, latex)?)?,
     }
