@@ -138,7 +138,8 @@ fn planar_line_is_inverse_dynamics_along_the_path() {
     let model = planar_2r_line::Model::default();
     let law = model.time_law.unwrap();
     let rec = run(&model, [-0.26, 1.49], [Drive::None; 2], 1.0);
-    let line = pattern(Shape::Line, &[("from", Field::Vector([1.2, 0.4, 0.0])), ("to", Field::Vector([0.6, 1.0, 0.0]))]);
+    let line =
+        pattern(Shape::Line, &[("from", Field::Vector([1.2, 0.4, 0.0])), ("to", Field::Vector([0.6, 1.0, 0.0]))]);
     let err = path_error(&model, &rec, 0, &line, law, &[0, 1]);
     assert!(err < 1e-9, "path error {err:e}");
     let (rel, peak) = torque_error(&rec, &oracle("planar_2r"));
@@ -173,7 +174,8 @@ fn puma_line_and_circle() {
     let model = puma560_line::Model::default();
     let law = model.time_law.unwrap();
     let rec = run(&model, guess, [Drive::None; 6], 1.0);
-    let line = pattern(Shape::Line, &[("from", Field::Vector([0.5, -0.15, 0.8])), ("to", Field::Vector([0.5, 0.2, 0.8]))]);
+    let line =
+        pattern(Shape::Line, &[("from", Field::Vector([0.5, -0.15, 0.8])), ("to", Field::Vector([0.5, 0.2, 0.8]))]);
     let err = path_error(&model, &rec, 0, &line, law, &[0, 1, 2]);
     let (rel, peak) = torque_error(&rec, &oracle("puma560"));
     let tilt = tool_tilt(&rec);
@@ -183,7 +185,11 @@ fn puma_line_and_circle() {
     let rec = run(&model, guess, [Drive::None; 6], 2.0);
     let circle = pattern(
         Shape::Circle,
-        &[("center", Field::Vector([0.5, 0.0, 0.75])), ("radius", Field::Scalar(0.12)), ("normal", Field::Vector([1.0, 0.0, 0.0]))],
+        &[
+            ("center", Field::Vector([0.5, 0.0, 0.75])),
+            ("radius", Field::Scalar(0.12)),
+            ("normal", Field::Vector([1.0, 0.0, 0.0])),
+        ],
     );
     let err2 = path_error(&model, &rec, 0, &circle, law, &[0, 1, 2]);
     let (rel2, peak2) = torque_error(&rec, &oracle("puma560"));
@@ -199,7 +205,10 @@ const PAPER_DRIVES: [Drive; 4] = [Drive::Constant(20.0), Drive::None, Drive::Non
 
 /// The largest path-only residual of the tip over the run.
 fn off_path<const N: usize, const M: usize>(rec: &VecRecorder<N, M>, p: &Pattern<f64>) -> f64 {
-    rec.points.iter().map(|pts| p.on_path(&pts[0].position).iter().fold(0.0f64, |m, r| m.max(r.abs()))).fold(0.0, f64::max)
+    rec.points
+        .iter()
+        .map(|pts| p.on_path(&pts[0].position).iter().fold(0.0f64, |m, r| m.max(r.abs())))
+        .fold(0.0, f64::max)
 }
 
 #[test]
@@ -212,13 +221,19 @@ fn path_only_patterns_keep_the_point_on_the_curve() {
             pattern(Shape::Ellipse, &[("center", c()), ("a", k(0.3)), ("b", k(0.2))]),
             run(&paper_on_ellipse::Model::default(), PAPER_START, PAPER_DRIVES, 1.0),
         ),
-        (pattern(Shape::Circle, &[("center", c()), ("radius", k(0.3))]), run(&paper_on_circle::Model::default(), PAPER_START, PAPER_DRIVES, 1.0)),
+        (
+            pattern(Shape::Circle, &[("center", c()), ("radius", k(0.3))]),
+            run(&paper_on_circle::Model::default(), PAPER_START, PAPER_DRIVES, 1.0),
+        ),
         (
             pattern(Shape::Line, &[("from", v([-0.3, 0.0, 0.1])), ("to", v([-0.3, 0.3, 0.1]))]),
             run(&paper_on_line::Model::default(), PAPER_START, PAPER_DRIVES, 0.3),
         ),
         (
-            pattern(Shape::Helix, &[("center", c()), ("radius", k(0.3)), ("pitch", k(0.2)), ("x_axis", v([-1.0, 0.0, 0.0]))]),
+            pattern(
+                Shape::Helix,
+                &[("center", c()), ("radius", k(0.3)), ("pitch", k(0.2)), ("x_axis", v([-1.0, 0.0, 0.0]))],
+            ),
             run(&paper_on_helix::Model::default(), PAPER_START, PAPER_DRIVES, 0.3),
         ),
     ];
@@ -260,7 +275,8 @@ fn the_path_only_ellipse_is_the_papers_equation() {
 /// error is pinned as what it is.
 #[test]
 fn every_time_law_is_followed() {
-    let line = pattern(Shape::Line, &[("from", Field::Vector([1.2, 0.4, 0.0])), ("to", Field::Vector([0.6, 1.0, 0.0]))]);
+    let line =
+        pattern(Shape::Line, &[("from", Field::Vector([1.2, 0.4, 0.0])), ("to", Field::Vector([0.6, 1.0, 0.0]))]);
     for kind in TimeLaw::KINDS {
         let mut model = planar_2r_line::Model::default();
         model.set_time_law(TimeLaw::of_kind(kind, 1.0).unwrap()).unwrap();
@@ -315,4 +331,3 @@ fn tool_tilt<const M: usize>(rec: &VecRecorder<6, M>) -> f64 {
     }
     worst
 }
-

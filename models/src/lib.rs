@@ -17,8 +17,8 @@ mod robots {
 
 pub use robots::panda::panda;
 pub use robots::paper_4link::paper_4link;
-pub use robots::planar_2r::planar_2r;
 pub use robots::paper_4link_timed::paper_4link_timed;
+pub use robots::planar_2r::planar_2r;
 pub use robots::planar_2r_line::planar_2r_line;
 pub use robots::puma560::puma560;
 pub use robots::puma560_circle::puma560_circle;

@@ -45,7 +45,7 @@ fn seeds() -> Vec<(String, TokenStream)> {
         let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
         out.push((name, TokenStream::from_str(body).expect("declaration tokens")));
     }
-    assert_eq!(out.len(), 4, "expected the four robots of models/src/robots");
+    assert_eq!(out.len(), 8, "expected the eight robots of models/src/robots");
     out
 }
 

@@ -83,7 +83,9 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
             "terms" => {
                 quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, path: &::gpme::runtime::PathParameter, out: &mut ::gpme::runtime::Terms<N, M>) }
             }
-            "constraints" => quote! { (p: &Params, q: &[f64; N], t: f64, path: &::gpme::runtime::PathParameter, out: &mut [f64; M]) },
+            "constraints" => {
+                quote! { (p: &Params, q: &[f64; N], t: f64, path: &::gpme::runtime::PathParameter, out: &mut [f64; M]) }
+            }
             "constraint_jacobian" => {
                 quote! { (p: &Params, q: &[f64; N], t: f64, path: &::gpme::runtime::PathParameter, a: &mut [[f64; N]; M], phi_t: &mut [f64; M]) }
             }

@@ -112,11 +112,12 @@ impl TaskCx<'_> {
         Sym { e, value }
     }
 
-    fn vector(&self, cx: &mut Ctxt, items: &[Ex], span: Span, what: &str) -> Option<[Sym; 3]> {
+    /// A 3-vector; a direction (`direction`) must not be zero.
+    fn vector(&self, cx: &mut Ctxt, items: &[Ex], span: Span, what: &str, direction: bool) -> Option<[Sym; 3]> {
         match items {
             [x, y, z] => {
                 let v = [self.sym(cx, x), self.sym(cx, y), self.sym(cx, z)];
-                if v.iter().all(|c| c.value == Some(0.0)) {
+                if direction && v.iter().all(|c| c.value == Some(0.0)) {
                     cx.error(span, format!("{what} is a direction: it must not be zero"));
                 }
                 Some(v)
@@ -164,7 +165,11 @@ pub(super) fn lower_path(
             let names: Vec<&str> = info.fields.iter().map(|f| f.name).collect();
             cx.error(
                 f.key.span(),
-                format!("`{shape_name}` has no field `{k}`: its fields are {}{}", names.join(", "), suggest(&k, names.iter().copied())),
+                format!(
+                    "`{shape_name}` has no field `{k}`: its fields are {}{}",
+                    names.join(", "),
+                    suggest(&k, names.iter().copied())
+                ),
             );
         }
     }
@@ -173,7 +178,8 @@ pub(super) fn lower_path(
         let Some(fi) = info.field(&f.key.to_string()) else { continue };
         let v = match (&f.value, fi.kind) {
             (Value::List(items, span), FieldKind::Vector) => {
-                tcx.vector(cx, items, *span, &format!("`{}`", fi.name)).map(Field::Vector)
+                // Directions are the fields without a length unit.
+                tcx.vector(cx, items, *span, &format!("`{}`", fi.name), fi.unit == "-").map(Field::Vector)
             }
             (Value::Expr(e), FieldKind::Scalar) => Some(Field::Scalar(tcx.sym(cx, e))),
             (v, FieldKind::Vector) => {
@@ -186,7 +192,7 @@ pub(super) fn lower_path(
             }
         };
         if let (Some(Field::Scalar(s)), true) = (&v, ["radius", "a", "b"].contains(&fi.name)) {
-            if s.value.is_some_and(|x| !(x > 0.0)) {
+            if s.value.is_some_and(|x| x <= 0.0 || x.is_nan()) {
                 cx.error(f.value.span(), format!("`{}` must be > 0 (m)", fi.name));
             }
         }
@@ -203,7 +209,14 @@ pub(super) fn lower_path(
     let pattern = match built {
         Ok(p) => p,
         Err(e) => {
-            cx.error(d.fields_span, format!("{e}, in `{shape_name} {{ .. }}`"));
+            // A field that was written but rejected above is not also missing.
+            let written = match e {
+                gpme_pattern::SpecError::Missing(f) => d.fields.iter().any(|x| x.key == f.name),
+                gpme_pattern::SpecError::Kind(_) => true,
+            };
+            if !written {
+                cx.error(d.fields_span, format!("{e}, in `{shape_name} {{ .. }}`"));
+            }
             return (vec![], None, String::new());
         }
     };
@@ -216,10 +229,7 @@ pub(super) fn lower_path(
     let Some(k) = tcx.names.points.iter().position(|p| *p == d.point) else {
         cx.error(
             d.point.span(),
-            format!(
-                "`{}` is not a declared point: declare it with `point {}: link K, [x, y, z];`",
-                d.point, d.point
-            ),
+            format!("`{}` is not a declared point: declare it with `point {}: link K, [x, y, z];`", d.point, d.point),
         );
         return (vec![], None, String::new());
     };
@@ -256,7 +266,10 @@ pub(super) fn lower_path(
         }
         Mode::PathOnly => {
             if let Some((_, span)) = &d.components {
-                cx.error(*span, "components apply to timed patterns (`follows`); `on` always gives the curve's two equations");
+                cx.error(
+                    *span,
+                    "components apply to timed patterns (`follows`); `on` always gives the curve's two equations",
+                );
             }
             let [e1, e2] = pattern.on_path(&p);
             (vec![equation(name, "1", e1), equation(name, "2", e2)], format!("{name}: {} on {shape_name}", d.point))
@@ -283,7 +296,7 @@ pub(super) fn lower_axis(
         cx.error(d.axis.span(), "a link frame's axes are `x`, `y` and `z`");
         return (vec![], vec![], String::new());
     };
-    let Some(direction) = tcx.vector(cx, &d.direction, d.direction_span, "the direction after `along`") else {
+    let Some(direction) = tcx.vector(cx, &d.direction, d.direction_span, "the direction after `along`", true) else {
         return (vec![], vec![], String::new());
     };
     let link = LinkId::new(k.saturating_sub(1));
@@ -342,7 +355,7 @@ pub(super) fn time_law(cx: &mut Ctxt, d: &TimeLawDecl) -> Option<TimeLawDef> {
         if !keys.contains(&k.as_str()) {
             cx.error(
                 f.key.span(),
-                format!("`{kind}` takes {}{}", keys.join(", "), suggest(&k, keys.iter().copied())),
+                format!("`{kind}` has no `{k}`: it takes {}{}", keys.join(", "), suggest(&k, keys.iter().copied())),
             );
             continue;
         }
@@ -351,7 +364,10 @@ pub(super) fn time_law(cx: &mut Ctxt, d: &TimeLawDecl) -> Option<TimeLawDef> {
             _ => None,
         };
         let Some(v) = v else {
-            cx.error(f.value.span(), format!("`{k}` is a literal number, e.g. `{k}: {}`", if k == "T" { "1.0" } else { "0.25" }));
+            cx.error(
+                f.value.span(),
+                format!("`{k}` is a literal number, e.g. `{k}: {}`", if k == "T" { "1.0" } else { "0.25" }),
+            );
             continue;
         };
         match k.as_str() {

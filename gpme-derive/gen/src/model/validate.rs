@@ -3,9 +3,9 @@
 use super::constants;
 use super::physics::inertia_problem;
 use super::resolve::{angle, non_finite, suggest, vec3, zero, Ctxt, Fields, Names, Scope};
+use super::task::{self, TaskCx};
 use super::{Constraint, Convention, Coord, CoordId, Expr, JointKind, Link, LinkId, Model, Param, Point};
 use crate::num::Num;
-use super::task::{self, TaskCx};
 use crate::syntax::{ConstraintBody, Decl, Ex, Mode, Unit, Value};
 use proc_macro2::Span;
 use std::collections::BTreeMap;

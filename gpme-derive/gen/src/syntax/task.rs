@@ -10,7 +10,7 @@ use super::{parse_expr, parse_fields, Ex, Field};
 use proc_macro2::Span;
 use syn::parse::ParseStream;
 use syn::punctuated::Punctuated;
-use syn::{bracketed, braced, Ident, LitInt, Token};
+use syn::{braced, bracketed, Ident, LitInt, Token};
 
 /// Whether the point is timed along the curve or only kept on it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -74,7 +74,10 @@ pub(super) fn parse_axis(input: ParseStream) -> syn::Result<AxisDecl> {
     let axis: Ident = input.parse()?;
     let along: Ident = input.parse()?;
     if along != "along" {
-        return Err(syn::Error::new(along.span(), "write `link K AXIS along [x, y, z]`, e.g. `link 6 z along [0, 0, -1]`"));
+        return Err(syn::Error::new(
+            along.span(),
+            "write `link K AXIS along [x, y, z]`, e.g. `link 6 z along [0, 0, -1]`",
+        ));
     }
     let content;
     let b = bracketed!(content in input);
@@ -107,9 +110,9 @@ pub(super) fn parse_path(input: ParseStream) -> syn::Result<PathDecl> {
 
 pub(super) fn parse_time_law(kw: Ident, input: ParseStream) -> syn::Result<TimeLawDecl> {
     input.parse::<Token![:]>()?;
-    let kind: Ident = input
-        .parse()
-        .map_err(|e| syn::Error::new(e.span(), "write `time_law: quintic { T: 1.0 };` (or trapezoidal, cycloidal, s_curve)"))?;
+    let kind: Ident = input.parse().map_err(|e| {
+        syn::Error::new(e.span(), "write `time_law: quintic { T: 1.0 };` (or trapezoidal, cycloidal, s_curve)")
+    })?;
     let content;
     braced!(content in input);
     let fields = parse_fields(&content)?;
