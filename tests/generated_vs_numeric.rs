@@ -27,6 +27,11 @@ fn fields(e: &Evaluation) -> Vec<(&'static str, Vec<f64>)> {
 
 /// Compares on `states` random states; returns the worst relative difference seen.
 fn compare(generated: &dyn DynModel, numeric: &dyn DynModel, seed: u64, states: usize) -> f64 {
+    compare_at(generated, numeric, seed, states, 0.0)
+}
+
+/// As [`compare`], at time `t` (inside a timed model's motion, where `s, s', s''` are not zero).
+fn compare_at(generated: &dyn DynModel, numeric: &dyn DynModel, seed: u64, states: usize, t: f64) -> f64 {
     let n = generated.dof();
     assert_eq!(n, numeric.dof());
     assert_eq!(generated.coordinates(), numeric.coordinates());
@@ -36,7 +41,7 @@ fn compare(generated: &dyn DynModel, numeric: &dyn DynModel, seed: u64, states: 
         let q = rng.vec(n, -3.0, 3.0);
         let qd = rng.vec(n, -2.0, 2.0);
         let qdd = rng.vec(n, -5.0, 5.0);
-        let (g, m) = (generated.evaluate(&q, &qd, &qdd, 0.0), numeric.evaluate(&q, &qd, &qdd, 0.0));
+        let (g, m) = (generated.evaluate(&q, &qd, &qdd, t), numeric.evaluate(&q, &qd, &qdd, t));
         for ((name, a), (_, b)) in fields(&g).into_iter().zip(fields(&m)) {
             let d = rel_diff(&a, &b);
             assert!(
@@ -81,4 +86,20 @@ fn panda_matches_numeric_path() {
     let g = Generated::<_, 7, 0>(gpme_models::panda::Model::default());
     let worst = compare(&g, &load("panda.json"), 4, 200);
     eprintln!("panda: worst relative difference {worst:e}");
+}
+
+/// The task models of the library against their data files, whose patterns the numeric path
+/// lowers through its own (text) scalar: at a time inside each motion, and at rest after it.
+#[test]
+fn task_models_match_numeric_path() {
+    use gpme_models::{paper_4link_timed, planar_2r_line, puma560_circle, puma560_line};
+    for t in [0.37, 5.0] {
+        let worst = [
+            compare_at(&Generated::<_, 2, 2>(planar_2r_line::Model::default()), &load("planar_2r_line.json"), 5, 50, t),
+            compare_at(&Generated::<_, 4, 3>(paper_4link_timed::Model::default()), &load("paper_4link_timed.json"), 6, 50, t),
+            compare_at(&Generated::<_, 6, 5>(puma560_line::Model::default()), &load("puma560_line.json"), 7, 50, t),
+            compare_at(&Generated::<_, 6, 5>(puma560_circle::Model::default()), &load("puma560_circle.json"), 8, 50, t),
+        ];
+        eprintln!("task models at t = {t}: worst relative differences {worst:e?}");
+    }
 }
