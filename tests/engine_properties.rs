@@ -167,6 +167,8 @@ fn random_chain(rng: &mut Rng, n: usize, modified: bool) -> (proc_macro2::TokenS
         constraints: vec![],
         independent: (0..n).collect(),
         tip: None,
+        time_law: None,
+        tasks: vec![],
     };
     (decl, numeric)
 }

@@ -92,8 +92,8 @@ fn leak_info(m: &NumericModel, ranges: &[Option<[f64; 2]>]) -> &'static ModelInf
         independent: leak(m.independent.clone()),
         dependent: leak((0..n).filter(|i| !m.independent.contains(i)).collect()),
         tip: m.tip,
-        tasks: &[],
-        time_law: None,
+        tasks: leak(m.tasks.iter().map(|t| s(t)).collect()),
+        time_law: m.time_law,
         mass_algorithm: "numeric path (Jacobians)",
         ops: &[],
         equations: "",
@@ -119,7 +119,8 @@ macro_rules! sizes {
 }
 
 fn with_sizes<J: Job>(file: ModelFile, job: J, path: &str) -> Result<J::Output, ToolError> {
-    let (n, m) = (file.dof(), file.equations().count());
+    let equations = file.equations().map_err(|e| ToolError(format!("model file `{path}`: {e}")))?;
+    let (n, m) = (file.dof(), equations.len());
     sizes!(n, m, file, job, path;
         (1, 0), (2, 0), (3, 0), (4, 0), (5, 0), (6, 0), (7, 0),
         (2, 1), (3, 1), (4, 1), (5, 1), (6, 1), (7, 1),

@@ -5,14 +5,17 @@
 //! One loader for every command: [`ModelFile::read`] (a path) or [`ModelFile::parse`] (text),
 //! then [`ModelFile::numeric_model`] for the geometry and [`ModelFile::setup`] for the study.
 
+mod lower;
 mod named;
 mod numeric;
 mod setup;
+mod tasks;
 mod validate;
 
 use serde::Deserialize;
 
 pub use named::Named;
+pub use tasks::{Equation, Lowered, SyntheticPoint};
 
 pub use setup::{FrictionChoice, Setup, BAUMGARTE};
 
@@ -62,9 +65,13 @@ pub struct ModelFile {
     /// Points carried by links, in the order the constraints' variables number them.
     #[serde(default)]
     pub points: Named<PointEntry>,
-    /// Equations (`"name": "lhs = rhs"`) and their constants (`"a": 0.3`); `about` is text.
+    /// Equations (`"name": "lhs = rhs"`), task patterns (objects) and the constants both use
+    /// (`"a": 0.3`); `about` is text.
     #[serde(default)]
     pub constraints: Named<ConstraintEntry>,
+    /// How `s` of the timed patterns moves; required by a pattern that `follows`, else refused.
+    #[serde(default)]
+    pub time_law: Option<TimeLawEntry>,
     #[serde(default)]
     pub independent: Option<Vec<String>>,
     /// Optional; when given, it must be exactly the coordinates that are not independent.
@@ -179,6 +186,22 @@ pub struct PointEntry {
 pub enum ConstraintEntry {
     Value(f64),
     Text(String),
+    /// A task pattern, checked key by key in `tasks.rs` (so that every key's error has its path).
+    Task(serde_json::Map<String, serde_json::Value>),
+}
+
+/// `"time_law": {"law": "quintic", "T": 1.0}`; the fractions where the law has them.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeLawEntry {
+    pub law: String,
+    /// s.
+    #[serde(rename = "T")]
+    pub duration: f64,
+    #[serde(default)]
+    pub accel_fraction: Option<f64>,
+    #[serde(default)]
+    pub jerk_fraction: Option<f64>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -343,12 +366,9 @@ impl ModelFile {
         self.joints.len()
     }
 
-    /// The equations among the constraint entries, in file order.
-    pub fn equations(&self) -> impl Iterator<Item = (&str, &str)> {
-        self.constraints.iter().filter(|(k, _)| k.as_str() != "about").filter_map(|(k, v)| match v {
-            ConstraintEntry::Text(t) => Some((k.as_str(), t.as_str())),
-            ConstraintEntry::Value(_) => None,
-        })
+    /// The constraint equations in file order, a pattern entry's lowered where it stands.
+    pub fn equations(&self) -> Result<Vec<Equation>, FileError> {
+        Ok(self.lower_constraints()?.equations)
     }
 }
 

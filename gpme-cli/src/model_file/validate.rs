@@ -220,10 +220,12 @@ impl ModelFile {
                 return fail(format!("points.{name}.link"), format!("must be 1 to {n}, not {}", p.link));
             }
         }
-        if let Some(ConstraintEntry::Value(_)) = self.constraints.get("about") {
+        if let Some(ConstraintEntry::Value(_) | ConstraintEntry::Task(_)) = self.constraints.get("about") {
             return fail("constraints.about", "is free text: write a string");
         }
-        let m = self.equations().count();
+        let lowered = self.lower_constraints()?;
+        self.check_time_law(&lowered)?;
+        let m = lowered.equations.len();
         if m > n {
             return fail("constraints", format!("{m} equations on {n} coordinates leave no motion"));
         }

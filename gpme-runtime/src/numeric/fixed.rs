@@ -3,7 +3,7 @@
 //! not the embedded path.
 
 use super::NumericModel;
-use crate::{Model, ModelInfo, PointKinematics, Terms, UnknownParam, Wrench};
+use crate::{Model, ModelInfo, PointKinematics, Terms, TimeLaw, UnknownParam, Untimed, Wrench};
 
 /// A [`NumericModel`] with `N` coordinates and `M` constraints, described by `info` (usually the
 /// generated twin's, for names and the coordinate split).
@@ -45,11 +45,28 @@ impl<const N: usize, const M: usize> Model<N, M> for Fixed<N, M> {
     fn info(&self) -> &'static ModelInfo {
         self.info
     }
-    fn set_param(&mut self, _: &str, _: f64) -> Result<(), UnknownParam> {
-        Err(UnknownParam)
+    /// The numeric path has no named parameters of its own (a model file's constants are folded
+    /// into its equations); the time law's numbers (`T`, the fractions) are its parameters.
+    fn set_param(&mut self, name: &str, value: f64) -> Result<(), UnknownParam> {
+        match &mut self.model.time_law {
+            Some(law) => law.set_param(name, value),
+            None => Err(UnknownParam),
+        }
     }
-    fn param(&self, _: &str) -> Option<f64> {
-        None
+    fn param(&self, name: &str) -> Option<f64> {
+        self.model.time_law.as_ref().and_then(|l| l.param(name))
+    }
+    fn time_law(&self) -> Option<TimeLaw> {
+        self.model.time_law
+    }
+    fn set_time_law(&mut self, law: TimeLaw) -> Result<(), Untimed> {
+        match &mut self.model.time_law {
+            Some(current) => {
+                *current = law;
+                Ok(())
+            }
+            None => Err(Untimed),
+        }
     }
     fn transforms(&self, q: &[f64; N], out: &mut [[[f64; 4]; 4]; N]) {
         for (l, p) in self.model.chain.poses(q).iter().enumerate() {

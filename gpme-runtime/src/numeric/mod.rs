@@ -6,6 +6,8 @@ mod chain;
 mod expr;
 mod fixed;
 mod rnea;
+#[cfg(test)]
+mod tests;
 
 pub use chain::{Chain, Joint, LinkPose};
 pub use expr::{Expr, Jet, ParseError};
@@ -13,7 +15,7 @@ pub use fixed::{Fixed, SizeMismatch};
 
 use nalgebra::{DMatrix, Vector3};
 
-use crate::{JointKind, Wrench};
+use crate::{JointKind, TimeLaw, Wrench};
 
 /// A point carried by a link, in link-frame coordinates.
 #[derive(Clone, Debug, PartialEq)]
@@ -23,8 +25,9 @@ pub struct NumericPoint {
     pub position: Vector3<f64>,
 }
 
-/// A constraint `Phi(points, t) = 0`; its variables are the point coordinates (3 per point, in
-/// declaration order) and then `t`.
+/// A constraint `Phi(points, t, s) = 0`; its variables are the point coordinates (3 per point, in
+/// declaration order), then `t`, then the path parameter `s` of the timed patterns (`s(t)` from
+/// the model's time law): `nv = 3 * points + 2`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NumericConstraint {
     pub name: String,
@@ -42,6 +45,10 @@ pub struct NumericModel {
     pub independent: Vec<usize>,
     /// The point the constraints use; `None`: the origin of the last link frame.
     pub tip: Option<usize>,
+    /// What moves `s` of the timed patterns; `None`: no constraint uses `s` (it stays 0).
+    pub time_law: Option<TimeLaw>,
+    /// The task patterns, one line each (`"seam: E follows line (timed)"`).
+    pub tasks: Vec<String>,
 }
 
 /// Position, Jacobian and drift of a point, sized at run time.
@@ -159,13 +166,17 @@ impl NumericModel {
     }
 
     /// Residuals Phi, Jacobian rows A, `Phi_t` and the bias b (`A qdd + b = 0`), by the chain
-    /// rule through the point kinematics: `A = Phi_P C`, `b = Phi_P d + v' Phi_PP v + ...`.
+    /// rule through the point kinematics and the path parameter `s(t)`:
+    /// `A = Phi_P C`, `Phi_t = Phi_t + Phi_s s'`, `b = Phi_P d + Phi_s s'' + v' Phi_xx v` where `v`
+    /// are the rates of all the variables (`C qd`, 1 and `s'`).
     pub fn constraint_terms(&self, q: &[f64], qd: &[f64], t: f64) -> ConstraintTerms {
         let n = self.dof();
         let pts: Vec<PointState> = (0..self.points.len()).map(|k| self.point(k, q, qd)).collect();
-        let nv = 3 * pts.len() + 1;
+        let nv = 3 * pts.len() + 2;
+        let (it, is) = (nv - 2, nv - 1);
+        let path = self.time_law.map(|l| l.at(t)).unwrap_or_default();
         let mut x = vec![0.0; nv];
-        // Rates of the variables: point velocities C qd, and dt/dt = 1.
+        // Rates of the variables: point velocities C qd, dt/dt = 1 and ds/dt.
         let mut xd = vec![0.0; nv];
         for (k, p) in pts.iter().enumerate() {
             for r in 0..3 {
@@ -173,13 +184,16 @@ impl NumericModel {
                 xd[3 * k + r] = (0..n).map(|i| p.jacobian[i][r] * qd[i]).sum();
             }
         }
-        x[nv - 1] = t;
-        xd[nv - 1] = 1.0;
+        x[it] = t;
+        xd[it] = 1.0;
+        x[is] = path.s;
+        xd[is] = path.ds;
         let mut out = ConstraintTerms::default();
         for c in &self.constraints {
             let j = c.phi.jet(&x);
             let mut row = vec![0.0; n];
-            let mut b = 0.0;
+            // s is driven like a point: its drift (the acceleration at qdd = 0) is s''.
+            let mut b = j.g[is] * path.dds;
             for (k, p) in pts.iter().enumerate() {
                 for r in 0..3 {
                     let gk = j.g[3 * k + r];
@@ -196,7 +210,7 @@ impl NumericModel {
             }
             out.phi.push(j.v);
             out.a.push(row);
-            out.phi_t.push(j.g[nv - 1]);
+            out.phi_t.push(j.g[it] + j.g[is] * path.ds);
             out.b.push(b);
         }
         out
