@@ -373,4 +373,6 @@ impl ModelFile {
 }
 
 #[cfg(test)]
+mod task_tests;
+#[cfg(test)]
 mod tests;

@@ -42,6 +42,11 @@ fn fail<T>(path: impl Into<String>, message: impl Into<String>) -> Result<T, Fil
     Err(FileError::new(path, message))
 }
 
+/// A JSON value as the user wrote it, a string without its quotes.
+fn shown(v: &Value) -> String {
+    v.as_str().map_or_else(|| v.to_string(), String::from)
+}
+
 fn list(names: &[&str]) -> String {
     names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
 }
@@ -115,7 +120,10 @@ fn components(path: &str, v: Option<&Value>) -> Result<Vec<usize>, FileError> {
     let mut out = Vec::new();
     for (k, c) in a.iter().enumerate() {
         let Some(r) = c.as_str().and_then(axis_index) else {
-            return fail(format!("{path}[{k}]"), format!("`{c}` is not a component: write \"x\", \"y\" or \"z\""));
+            return fail(
+                format!("{path}[{k}]"),
+                format!("`{}` is not a component: write \"x\", \"y\" or \"z\"", shown(c)),
+            );
         };
         if out.contains(&r) {
             return fail(format!("{path}[{k}]"), "is listed twice");
@@ -283,7 +291,10 @@ fn axis(scope: &Scope, name: &str, path: &str, e: &Map<String, Value>, out: &mut
         _ => return fail(format!("{path}.link"), format!("must be a link, 1 to {n}, not {}", e["link"])),
     };
     let Some(r) = e["axis"].as_str().and_then(axis_index) else {
-        return fail(format!("{path}.axis"), format!("`{}` is not an axis: write \"x\", \"y\" or \"z\"", e["axis"]));
+        return fail(
+            format!("{path}.axis"),
+            format!("`{}` is not an axis: write \"x\", \"y\" or \"z\"", shown(&e["axis"])),
+        );
     };
     let Field::Vector(along) = scope.field(&format!("{path}.along"), &e["along"])? else {
         return fail(format!("{path}.along"), "`along` is a 3-vector: write `[x, y, z]`");
@@ -303,7 +314,7 @@ fn axis(scope: &Scope, name: &str, path: &str, e: &Map<String, Value>, out: &mut
     let [e1, e2] = axis_along(&direction, &along);
     push(path, name, vec![("1".into(), e1), ("2".into(), e2)], out)?;
     let written: Vec<String> = match &e["along"] {
-        Value::Array(a) => a.iter().map(|x| x.as_str().map_or_else(|| x.to_string(), String::from)).collect(),
+        Value::Array(a) => a.iter().map(shown).collect(),
         _ => vec![],
     };
     out.tasks.push(format!("{name}: link {link} {} along [{}]", ["x", "y", "z"][r], written.join(", ")));
