@@ -113,7 +113,7 @@ macro_rules! sizes {
     ($n:expr, $m:expr, $file:expr, $job:expr, $path:expr; $(($nn:literal, $mm:literal)),*) => {
         match ($n, $m) {
             $(($nn, $mm) => sized::<$nn, $mm, _>($file, $job, $path),)*
-            (n, m) => fail(format!("model files with {n} coordinates and {m} constraints are not supported (up to 7 coordinates and 3 constraints)")),
+            (n, m) => fail(format!("model files with {n} coordinates and {m} constraints are not supported (up to 7 coordinates and 3 constraints; all of 2 or 3 coordinates; 5 or 6 of 6, a timed point with a held axis or a full pose)")),
         }
     };
 }
@@ -125,5 +125,7 @@ fn with_sizes<J: Job>(file: ModelFile, job: J, path: &str) -> Result<J::Output, 
         (1, 0), (2, 0), (3, 0), (4, 0), (5, 0), (6, 0), (7, 0),
         (2, 1), (3, 1), (4, 1), (5, 1), (6, 1), (7, 1),
         (3, 2), (4, 2), (5, 2), (6, 2), (7, 2),
-        (4, 3), (5, 3), (6, 3), (7, 3))
+        (4, 3), (5, 3), (6, 3), (7, 3),
+        // Timed patterns may fix every coordinate: a point in a plane, in space, or with an axis.
+        (2, 2), (3, 3), (6, 5), (6, 6))
 }
