@@ -305,3 +305,34 @@ fn a_timed_line_holds_on_the_line_and_its_terms_match_finite_differences() {
         }
     }
 }
+
+/// The field tables of `docs/model-file.md`'s "Task patterns", from the patterns' own table.
+fn field_tables() -> String {
+    let mut out = String::new();
+    for s in gpme::runtime::pattern::SHAPES {
+        out += &format!("`{}`: {}\n\n| field | unit | default | meaning |\n|---|---|---|---|\n", s.name, s.about);
+        for f in s.fields {
+            let kind = match f.kind {
+                gpme::runtime::pattern::FieldKind::Vector => "[x, y, z]",
+                gpme::runtime::pattern::FieldKind::Scalar => "number",
+            };
+            let deg = if f.unit == "rad" { format!(" (or `{}_deg` in deg)", f.name) } else { String::new() };
+            out += &format!(
+                "| `{}`{deg} | {kind}, {} | {} | {} |\n",
+                f.name,
+                f.unit,
+                f.default.unwrap_or("required"),
+                f.about
+            );
+        }
+        out += "\n";
+    }
+    out
+}
+
+#[test]
+fn the_docs_list_every_pattern_field_with_its_unit_and_default() {
+    let docs = include_str!("../../../docs/model-file.md");
+    let tables = field_tables();
+    assert!(docs.contains(&tables), "docs/model-file.md, section Task patterns, should hold:\n{tables}");
+}
