@@ -83,6 +83,9 @@ pub(super) fn point(name: &str) -> [Text; 3] {
 
 #[cfg(test)]
 mod tests {
+    use gpme::runtime::numeric::Expr;
+    use gpme::runtime::pattern::{Field, FieldKind, Pattern, SHAPES};
+
     use super::*;
 
     #[test]
@@ -91,6 +94,55 @@ mod tests {
         assert_eq!((a.text.as_str(), a.value), ("(-1.0)", Some(-1.0)));
         let e = Text::var("x_E").sub(&a).mul(&Text::var("s").cos());
         assert_eq!(e.text, "((x_E - (-1.0)) * cos(s))");
-        assert!(Text::num(0.0).div(&Text::num(0.0)).add(&Text::var("s")).finite.eq(&false));
+        assert!(!Text::num(0.0).div(&Text::num(0.0)).add(&Text::var("s")).finite);
+    }
+
+    /// Every field of every shape, away from its default.
+    fn value(name: &str) -> Vec<f64> {
+        match name {
+            "from" => vec![0.1, -0.2, 0.3],
+            "to" => vec![0.4, 0.25, -0.1],
+            "center" => vec![0.2, 0.1, 0.4],
+            "normal" => vec![0.2, -0.1, 1.0],
+            "x_axis" => vec![1.0, 0.3, 0.0],
+            "radius" | "a" => vec![0.3],
+            "b" => vec![0.2],
+            "pitch" => vec![0.05],
+            "start" => vec![0.4],
+            _ => vec![2.0],
+        }
+    }
+
+    fn build<S: Scalar>(shape: gpme::runtime::pattern::Shape) -> Pattern<S> {
+        Pattern::build(shape, |f| {
+            let v: Vec<S> = value(f.name).into_iter().map(S::num).collect();
+            Some(match f.kind {
+                FieldKind::Vector => Field::Vector([v[0].clone(), v[1].clone(), v[2].clone()]),
+                FieldKind::Scalar => Field::Scalar(v[0].clone()),
+            })
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn lowered_text_evaluates_to_the_patterns_numbers() {
+        let names = ["x_P", "y_P", "z_P", "s"];
+        let resolve = |n: &str| names.iter().position(|x| *x == n).map(Ok);
+        let (p, s) = ([0.3, -0.2, 0.5], 0.37);
+        let x = [p[0], p[1], p[2], s];
+        let eval = |t: &Text| Expr::parse_equation(&format!("{} = 0", t.text), 4, &resolve).unwrap().jet(&x).v;
+        for info in SHAPES {
+            let (f, t) = (build::<f64>(info.shape), build::<Text>(info.shape));
+            let (at, pos) = (point("P"), t.position(&Text::var("s")));
+            let want = f.position(&s);
+            for r in 0..3 {
+                let got = eval(&at[r].sub(&pos[r]));
+                assert!((got - (p[r] - want[r])).abs() < 1e-14, "{} position {r}: {got}", info.name);
+            }
+            let (want, got) = (f.on_path(&p), t.on_path(&at));
+            for k in 0..2 {
+                assert!((eval(&got[k]) - want[k]).abs() < 1e-14, "{} on_path {k}: {}", info.name, eval(&got[k]));
+            }
+        }
     }
 }

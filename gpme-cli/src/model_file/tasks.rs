@@ -83,12 +83,8 @@ impl Scope<'_> {
     fn field(&self, path: &str, v: &Value) -> Result<Field<Text>, FileError> {
         match v {
             Value::Array(a) if a.len() == 3 => {
-                let mut out = Vec::with_capacity(3);
-                for (i, x) in a.iter().enumerate() {
-                    out.push(self.number(&format!("{path}[{i}]"), x)?);
-                }
-                let [x, y, z]: [Text; 3] = out.try_into().map_err(|_| FileError::new(path, "3 entries"))?;
-                Ok(Field::Vector([x, y, z]))
+                let at = |i: usize| self.number(&format!("{path}[{i}]"), &a[i]);
+                Ok(Field::Vector([at(0)?, at(1)?, at(2)?]))
             }
             Value::Array(a) => fail(path, format!("a vector is [x, y, z], not {} entries", a.len())),
             _ => Ok(Field::Scalar(self.number(path, v)?)),
@@ -281,22 +277,22 @@ fn axis(scope: &Scope, name: &str, path: &str, e: &Map<String, Value>, out: &mut
             return fail(format!("{path}.about"), "is free text: write a string");
         }
     }
-    let missing: Vec<&str> = KEYS[..3].iter().copied().filter(|k| !e.contains_key(*k)).collect();
-    if !missing.is_empty() {
+    let (Some(link_v), Some(axis_v), Some(along_v)) = (e.get("link"), e.get("axis"), e.get("along")) else {
+        let missing: Vec<&str> = KEYS[..3].iter().copied().filter(|k| !e.contains_key(*k)).collect();
         return fail(path, format!("holding an axis needs `link`, `axis` and `along`: add {}", list(&missing)));
-    }
-    let n = scope.joints;
-    let link = match e["link"].as_u64() {
-        Some(l) if (1..=n as u64).contains(&l) => l as usize,
-        _ => return fail(format!("{path}.link"), format!("must be a link, 1 to {n}, not {}", e["link"])),
     };
-    let Some(r) = e["axis"].as_str().and_then(axis_index) else {
+    let n = scope.joints;
+    let link = match link_v.as_u64() {
+        Some(l) if (1..=n as u64).contains(&l) => l as usize,
+        _ => return fail(format!("{path}.link"), format!("must be a link, 1 to {n}, not {link_v}")),
+    };
+    let Some(r) = axis_v.as_str().and_then(axis_index) else {
         return fail(
             format!("{path}.axis"),
-            format!("`{}` is not an axis: write \"x\", \"y\" or \"z\"", shown(&e["axis"])),
+            format!("`{}` is not an axis: write \"x\", \"y\" or \"z\"", shown(axis_v)),
         );
     };
-    let Field::Vector(along) = scope.field(&format!("{path}.along"), &e["along"])? else {
+    let Field::Vector(along) = scope.field(&format!("{path}.along"), along_v)? else {
         return fail(format!("{path}.along"), "`along` is a 3-vector: write `[x, y, z]`");
     };
     let (origin, tip) = (format!("{name}_origin"), format!("{name}_axis"));
@@ -313,7 +309,7 @@ fn axis(scope: &Scope, name: &str, path: &str, e: &Map<String, Value>, out: &mut
     let direction = [a[0].sub(&o[0]), a[1].sub(&o[1]), a[2].sub(&o[2])];
     let [e1, e2] = axis_along(&direction, &along);
     push(path, name, vec![("1".into(), e1), ("2".into(), e2)], out)?;
-    let written: Vec<String> = match &e["along"] {
+    let written: Vec<String> = match along_v {
         Value::Array(a) => a.iter().map(shown).collect(),
         _ => vec![],
     };
