@@ -94,3 +94,54 @@ fn without_a_time_law_s_stays_zero() {
     assert!((c.phi[0] - (e.position[0] - 0.8)).abs() < 1e-15);
     assert_eq!(c.phi_t[0], 0.0);
 }
+
+fn info() -> &'static crate::ModelInfo {
+    Box::leak(Box::new(crate::ModelInfo {
+        name: "timed",
+        convention: "numeric",
+        coordinates: &["q1", "q2", "q3"],
+        joints: &[JointKind::Revolute; 3],
+        ranges: &[None; 3],
+        params: &[],
+        points: &[],
+        constraints: &["c1", "c2", "c3"],
+        independent: &[],
+        dependent: &[0, 1, 2],
+        tasks: &[],
+        time_law: Some(TimeLaw::Quintic { duration: 1.0 }),
+        tip: Some(1),
+        mass_algorithm: "",
+        ops: &[],
+        equations: "",
+        equations_latex: "",
+    }))
+}
+
+#[test]
+fn fixed_hands_its_time_law_and_its_numbers_to_the_model_trait() {
+    use crate::{Model, UnknownParam, Untimed};
+    let mut f = super::Fixed::<3, 3>::new(timed_model(), info()).unwrap();
+    assert_eq!(f.param("T"), Some(1.0));
+    f.set_param("T", 2.0).unwrap();
+    assert_eq!(f.time_law(), Some(TimeLaw::Quintic { duration: 2.0 }));
+    // The law moves s: half as fast at twice the duration, so phi_t halves at the same s.
+    let (q, t) = (path(0.3).0, 0.6);
+    let (mut a, mut slow) = ([[0.0; 3]; 3], [0.0; 3]);
+    f.constraint_jacobian(&q, t, &mut a, &mut slow);
+    f.set_time_law(TimeLaw::Quintic { duration: 1.0 }).unwrap();
+    let mut fast = [0.0; 3];
+    f.constraint_jacobian(&q, t / 2.0, &mut a, &mut fast);
+    // c1 has no t: its phi_t is Phi_s s' alone.
+    assert!((slow[0] - fast[0] / 2.0).abs() < 1e-12, "{slow:?} {fast:?}");
+    assert_eq!(f.set_param("accel_fraction", 0.2), Err(UnknownParam));
+    f.set_time_law(TimeLaw::Trapezoidal { duration: 1.0, accel_fraction: 0.25 }).unwrap();
+    f.set_param("accel_fraction", 0.2).unwrap();
+    assert_eq!(f.param("accel_fraction"), Some(0.2));
+
+    let mut untimed = timed_model();
+    untimed.time_law = None;
+    let mut f = super::Fixed::<3, 3>::new(untimed, info()).unwrap();
+    assert_eq!((f.time_law(), f.param("T")), (None, None));
+    assert_eq!(f.set_time_law(TimeLaw::Quintic { duration: 1.0 }), Err(Untimed));
+    assert_eq!(f.set_param("T", 1.0), Err(UnknownParam));
+}
