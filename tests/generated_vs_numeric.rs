@@ -96,10 +96,16 @@ fn task_models_match_numeric_path() {
     for t in [0.37, 5.0] {
         let worst = [
             compare_at(&Generated::<_, 2, 2>(planar_2r_line::Model::default()), &load("planar_2r_line.json"), 5, 50, t),
-            compare_at(&Generated::<_, 4, 3>(paper_4link_timed::Model::default()), &load("paper_4link_timed.json"), 6, 50, t),
+            compare_at(
+                &Generated::<_, 4, 3>(paper_4link_timed::Model::default()),
+                &load("paper_4link_timed.json"),
+                6,
+                50,
+                t,
+            ),
             compare_at(&Generated::<_, 6, 5>(puma560_line::Model::default()), &load("puma560_line.json"), 7, 50, t),
             compare_at(&Generated::<_, 6, 5>(puma560_circle::Model::default()), &load("puma560_circle.json"), 8, 50, t),
         ];
-        eprintln!("task models at t = {t}: worst relative differences {worst:e?}");
+        eprintln!("task models at t = {t}: worst relative differences {worst:?}");
     }
 }

@@ -145,6 +145,9 @@ fn planar_line_is_inverse_dynamics_along_the_path() {
     let (rel, peak) = torque_error(&rec, &oracle("planar_2r"));
     assert!(rel < 1e-9, "torque error {rel:e} of {peak}");
     eprintln!("planar_2r_line: path error {err:e} m, peak torque {peak} Nm");
+    // The elbow stays far from its singularities at 0 and 180 deg, as the data file says.
+    let q2 = range_deg(&rec, 1);
+    assert!(q2.0 > 85.0 && q2.1 < 99.0, "q2 along the line: {q2:?} deg");
 }
 
 #[test]
@@ -179,6 +182,9 @@ fn puma_line_and_circle() {
     let err = path_error(&model, &rec, 0, &line, law, &[0, 1, 2]);
     let (rel, peak) = torque_error(&rec, &oracle("puma560"));
     let tilt = tool_tilt(&rec);
+    // The wrist stays well bent (q5 = 0 is its singularity), as the data file says.
+    let q5 = range_deg(&rec, 4);
+    assert!(q5.0 > -55.0 && q5.1 < -52.0, "q5 over the line: {q5:?} deg");
     eprintln!("puma560_line: path error {err:e} m, peak torque {peak}, rel {rel:e}");
     let model = puma560_circle::Model::default();
     let law = model.time_law.unwrap();
@@ -196,6 +202,8 @@ fn puma_line_and_circle() {
     eprintln!("puma560_circle: path error {err2:e} m, peak torque {peak2}, rel {rel2:e}");
     assert!(err < 1e-9 && err2 < 1e-9);
     assert!(tilt < 1e-9 && tool_tilt(&rec) < 1e-9);
+    let q5 = range_deg(&rec, 4);
+    assert!(q5.0 > -63.0 && q5.1 < -31.0, "q5 round the circle: {q5:?} deg");
     assert!(rel < 1e-9 && rel2 < 1e-9);
 }
 
@@ -330,4 +338,10 @@ fn tool_tilt<const M: usize>(rec: &VecRecorder<6, M>) -> f64 {
         worst = worst.max((a[0] - o[0]).abs()).max((a[1] - o[1]).abs()).max((a[2] - o[2] + 1.0).abs());
     }
     worst
+}
+
+/// The smallest and largest value of coordinate `j` over a run, in degrees.
+fn range_deg<const N: usize, const M: usize>(rec: &VecRecorder<N, M>, j: usize) -> (f64, f64) {
+    let v = rec.samples.iter().map(|s| s.q[j].to_degrees());
+    (v.clone().fold(f64::INFINITY, f64::min), v.fold(f64::NEG_INFINITY, f64::max))
 }

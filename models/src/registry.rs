@@ -46,7 +46,7 @@ macro_rules! registry {
     };
 }
 
-registry![paper_4link, puma560, planar_2r, panda];
+registry![paper_4link, puma560, planar_2r, panda, paper_4link_timed, puma560_line, puma560_circle, planar_2r_line];
 
 /// The names of the compiled models, in [`ENTRIES`] order.
 pub fn names() -> impl Iterator<Item = &'static str> {
