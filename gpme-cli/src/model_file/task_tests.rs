@@ -336,3 +336,43 @@ fn the_docs_list_every_pattern_field_with_its_unit_and_default() {
     let tables = field_tables();
     assert!(docs.contains(&tables), "docs/model-file.md, section Task patterns, should hold:\n{tables}");
 }
+
+/// The ```json blocks of the docs' "Task patterns" section, each as the object it belongs in.
+fn docs_examples() -> Vec<Value> {
+    let docs = include_str!("../../../docs/model-file.md");
+    let section = docs.split("## Task patterns").nth(1).unwrap_or_default();
+    section
+        .split("```json")
+        .skip(1)
+        .map(|b| serde_json::from_str(&format!("{{{}}}", b.split("```").next().unwrap())).unwrap())
+        .collect()
+}
+
+#[test]
+fn the_docs_examples_load_and_the_ellipse_is_the_papers() {
+    let ex = docs_examples();
+    assert_eq!(ex.len(), 2);
+    // The seam with a vertical tool on a six-joint arm.
+    let mut arm: Value = serde_json::from_str(include_str!("../../../models/data/puma560.json")).unwrap();
+    arm["points"] = json!({"E": {"link": 6, "position": [0, 0, 0.1]}});
+    arm["constraints"] = ex[0]["constraints"].clone();
+    arm["time_law"] = ex[0]["time_law"].clone();
+    arm["independent"] = json!(["q1"]);
+    let m = ModelFile::parse(&arm.to_string()).unwrap().numeric_model().unwrap();
+    assert_eq!(m.tasks, ["seam: E follows line (timed)", "tool: link 6 z along [0, 0, -1]"]);
+    // The paper's ellipse written as a pattern gives the paper's equations, term by term.
+    let paper: Value = serde_json::from_str(include_str!("../../../models/data/paper_4link.json")).unwrap();
+    let text = ModelFile::parse(&paper.to_string()).unwrap().numeric_model().unwrap();
+    let rim = edit(paper, |v| v["constraints"] = ex[1]["constraints"].clone());
+    let rim = ModelFile::parse(&rim.to_string()).unwrap().numeric_model().unwrap();
+    for (q, qd) in [([0.1, 4.5, 0.2, 0.3], [0.1, 0.2, -0.3, 0.1]), ([-0.4, 4.7, 1.0, 0.05], [0.5, -0.2, 0.3, -0.1])] {
+        let (a, b) = (text.constraint_terms(&q, &qd, 0.3), rim.constraint_terms(&q, &qd, 0.3));
+        for k in 0..2 {
+            assert!((a.phi[k] - b.phi[k]).abs() < 1e-12, "phi {k}: {} vs {}", a.phi[k], b.phi[k]);
+            assert!((a.b[k] - b.b[k]).abs() < 1e-9, "b {k}: {} vs {}", a.b[k], b.b[k]);
+            for i in 0..4 {
+                assert!((a.a[k][i] - b.a[k][i]).abs() < 1e-12, "A {k} {i}");
+            }
+        }
+    }
+}
