@@ -2,6 +2,8 @@
 //! `docs/model-file.md`), parsed with the JSON path of every error and validated after parsing,
 //! so that a value which is present but wrong is an error, never replaced by a default.
 //!
+//! Task patterns (`tasks.rs`) become equations before anything else reads the constraints.
+//!
 //! One loader for every command: [`ModelFile::read`] (a path) or [`ModelFile::parse`] (text),
 //! then [`ModelFile::numeric_model`] for the geometry and [`ModelFile::setup`] for the study.
 
