@@ -125,8 +125,9 @@ fn runtime_modules_use_only_modules_further_down() {
         &["record"],
         &["state"],
         &["gpme"],
-        &["drive", "lugre", "time_law"],
+        &["drive", "lugre"],
         &["model"],
+        &["time_law"],
         &["linalg"],
         &["math"],
     ];

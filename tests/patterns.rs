@@ -5,9 +5,7 @@
 
 use gpme::runtime::numeric::NumericModel;
 use gpme::runtime::pattern::{Field, Pattern, Shape};
-use gpme::runtime::{
-    consistent_initial_state, Drive, Model, Problem, Settings, Simulation, Stabilization, TimeLaw, VecRecorder,
-};
+use gpme::runtime::{consistent_initial_state, Drive, Model, Problem, Settings, Simulation, TimeLaw, VecRecorder};
 use gpme_cli::model_file::ModelFile;
 use gpme_models::{paper_4link, paper_4link_timed, planar_2r_line, puma560_circle, puma560_line};
 use std::f64::consts::PI;
@@ -275,12 +273,8 @@ fn the_path_only_ellipse_is_the_papers_equation() {
 }
 
 /// Every time law, chosen at run time on the one compiled model, with its duration changed
-/// through `set_param("T", ..)`: the tip follows `p(s(t))` and then holds at the end.
-///
-/// The trapezoidal law's `s''` jumps (at its start, its two switches and its end), and RK4 with
-/// fixed steps samples a jump with the wrong side in one stage, which leaves the point off its
-/// path by O(h jump): so that law is run with the position projection, and its unprojected
-/// error is pinned as what it is.
+/// through `set_param("T", ..)`: the tip follows `p(s(t))` and then holds at the end. The
+/// trapezoidal law's `s''` jumps at its start, switches and end; RK4 splits its steps there.
 #[test]
 fn every_time_law_is_followed() {
     let line =
@@ -288,21 +282,23 @@ fn every_time_law_is_followed() {
     for kind in TimeLaw::KINDS {
         let mut model = planar_2r_line::Model::default();
         model.set_time_law(TimeLaw::of_kind(kind, 1.0).unwrap()).unwrap();
-        model.set_param("T", 0.8).unwrap();
-        let law = model.time_law().unwrap();
-        assert_eq!((law.kind(), law.duration()), (kind, 0.8));
-        let plain = Settings { t_end: 1.0, ..Settings::default() };
-        let jumps = kind == "trapezoidal";
-        let settings = if jumps { Settings { stabilization: Stabilization::Projection, ..plain } } else { plain };
-        let rec = run_with(&model, [-0.26, 1.49], [Drive::None; 2], settings);
-        let err = path_error(&model, &rec, 0, &line, law, &[0, 1]);
-        let end = rec.points.last().unwrap()[0];
-        assert!(err < 1e-9, "{kind}: path error {err:e}");
-        assert!((end.position[0] - 0.6).abs() < 1e-9 && end.velocity.iter().all(|v| v.abs() < 1e-9), "{kind}: {end:?}");
-        if jumps {
-            let rec = run_with(&model, [-0.26, 1.49], [Drive::None; 2], plain);
+        // 0.8 s with a fraction of 0.25 puts the trapezoid's switches on the step grid (h = 1e-4
+        // s); 0.77777 s puts them (0.1944425 s, 0.5833275 s) and the end inside steps.
+        for duration in [0.8, 0.77777] {
+            model.set_param("T", duration).unwrap();
+            let law = model.time_law().unwrap();
+            assert_eq!((law.kind(), law.duration()), (kind, duration));
+            let rec = run(&model, [-0.26, 1.49], [Drive::None; 2], 1.0);
             let err = path_error(&model, &rec, 0, &line, law, &[0, 1]);
-            assert!(err > 1e-6 && err < 1e-4, "{kind} without projection: {err:e}");
+            let end = rec.points.last().unwrap()[0];
+            eprintln!("{kind}, T = {duration}: path error {err:e}");
+            assert!(err < 1e-9, "{kind}: path error {err:e}");
+            assert!(
+                (end.position[0] - 0.6).abs() < 1e-9 && end.velocity.iter().all(|v| v.abs() < 1e-9),
+                "{kind}: {end:?}"
+            );
+            // The samples stay on the step grid.
+            assert!(rec.samples.iter().enumerate().all(|(k, s)| (s.t - k as f64 * 1e-4).abs() < 1e-12));
         }
     }
 }

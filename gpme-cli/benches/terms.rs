@@ -8,7 +8,8 @@ use gpme::{Model, Terms};
 use gpme_cli::rng::Rng;
 use gpme_cli::select::numeric_model;
 
-fn terms<const N: usize, const M: usize>(c: &mut Criterion, name: &str, model: &impl Model<N, M>) {
+/// `terms` at time `t` (inside a timed model's motion, so the time law is evaluated too).
+fn terms<const N: usize, const M: usize>(c: &mut Criterion, name: &str, model: &impl Model<N, M>, t: f64) {
     let numeric = numeric_model(name).unwrap();
     let xs = Rng::new(0x2545_f491_4f6c_dd1d).states::<N>(64);
     let mut g = c.benchmark_group(format!("terms/{name}"));
@@ -18,7 +19,7 @@ fn terms<const N: usize, const M: usize>(c: &mut Criterion, name: &str, model: &
         b.iter(|| {
             let (q, qd) = &xs[k % xs.len()];
             k += 1;
-            model.terms(black_box(q), black_box(qd), 0.0, &mut out);
+            model.terms(black_box(q), black_box(qd), black_box(t), &mut out);
             black_box(&out);
         })
     });
@@ -30,7 +31,7 @@ fn terms<const N: usize, const M: usize>(c: &mut Criterion, name: &str, model: &
             let m = numeric.mass_matrix(black_box(q));
             let h = numeric.coriolis(q, qd);
             let gr = numeric.gravity(q);
-            let c = numeric.constraint_terms(q, qd, 0.0);
+            let c = numeric.constraint_terms(q, qd, t);
             black_box((m, h, gr, c));
         })
     });
@@ -100,8 +101,12 @@ fn paper_run(c: &mut Criterion) {
 }
 
 fn all(c: &mut Criterion) {
-    terms(c, "paper_4link", &gpme_models::paper_4link::Model::default());
-    terms(c, "puma560", &gpme_models::puma560::Model::default());
+    terms(c, "paper_4link", &gpme_models::paper_4link::Model::default(), 0.0);
+    terms(c, "puma560", &gpme_models::puma560::Model::default(), 0.0);
+    terms(c, "paper_4link_timed", &gpme_models::paper_4link_timed::Model::default(), 0.37);
+    terms(c, "puma560_line", &gpme_models::puma560_line::Model::default(), 0.37);
+    terms(c, "puma560_circle", &gpme_models::puma560_circle::Model::default(), 0.37);
+    terms(c, "planar_2r_line", &gpme_models::planar_2r_line::Model::default(), 0.37);
     expansion(c);
     paper_run(c);
 }

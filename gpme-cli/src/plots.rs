@@ -36,7 +36,10 @@ fn range(series: &[&[f64]]) -> (f64, f64) {
     if !lo.is_finite() {
         return (0.0, 1.0);
     }
-    let pad = if hi > lo { 0.05 * (hi - lo) } else { lo.abs().max(1.0) * 0.05 };
+    // Data constant to round-off (a coordinate held by a constraint) is drawn as constant, not
+    // zoomed in until its last bits fill the panel.
+    let constant = hi - lo <= 1e-9 * lo.abs().max(hi.abs());
+    let pad = if !constant { 0.05 * (hi - lo) } else { lo.abs().max(1.0) * 0.05 };
     (lo - pad, hi + pad)
 }
 

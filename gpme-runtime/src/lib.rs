@@ -11,8 +11,9 @@
 //! | [`record`] | samples of a run, recorders, the run's summary |
 //! | [`state`] | the integrated state and the right-hand side at a state |
 //! | [`gpme`] | eq. (11) (`K_dc`, `D`) and eq. (12), and the multiplier form |
-//! | [`drive`], [`lugre`], [`time_law`] | applied forces: drives, user forces, LuGre friction (eq. 6-8); time laws `s(t)` of timed patterns |
+//! | [`drive`], [`lugre`] | applied forces: drives, user forces, LuGre friction (eq. 6-8) |
 //! | `model` | the [`Model`] trait and the types generated code writes into |
+//! | [`time_law`] | time laws `s(t)` of timed patterns (a model holds one) |
 //! | [`linalg`], [`math`] | fixed-size LU; float functions from `std` or `libm` |
 #![cfg_attr(not(feature = "std"), no_std)]
 
@@ -45,4 +46,4 @@ pub use record::VecRecorder;
 pub use record::{PointMotion, Recorder, Sample, Summary};
 pub use simulate::{consistent_initial_state, Form, Problem, Settings, SimError, Simulation, Stabilization};
 pub use state::{RightHandSide, State};
-pub use time_law::{PathParameter, TimeLaw, TimeLawError};
+pub use time_law::{NotALawParam, PathParameter, TimeLaw, TimeLawError};

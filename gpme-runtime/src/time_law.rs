@@ -30,6 +30,10 @@ pub struct PathParameter {
     pub ddds: f64,
 }
 
+/// A name that is not one of a law's numbers (see [`TimeLaw::param_names`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct NotALawParam;
+
 /// Why a time law's numbers cannot be used.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum TimeLawError {
@@ -120,7 +124,7 @@ impl TimeLaw {
     }
 
     /// Sets one of [`TimeLaw::param_names`]; the value is checked by [`TimeLaw::validate`].
-    pub fn set_param(&mut self, name: &str, value: f64) -> Result<(), crate::UnknownParam> {
+    pub fn set_param(&mut self, name: &str, value: f64) -> Result<(), NotALawParam> {
         match (self, name) {
             (
                 TimeLaw::Trapezoidal { duration, .. }
@@ -134,9 +138,34 @@ impl TimeLaw {
                 "accel_fraction",
             ) => *accel_fraction = value,
             (TimeLaw::SCurve { jerk_fraction, .. }, "jerk_fraction") => *jerk_fraction = value,
-            _ => return Err(crate::UnknownParam),
+            _ => return Err(NotALawParam),
         }
         Ok(())
+    }
+
+    /// The times at which `s''` or `s'''` jumps: every law's start and end, the trapezoidal
+    /// law's switches, the S-curve's jerk phases. A fixed-step integrator loses its order across
+    /// such a jump, so [`crate::Simulation`] splits its steps there.
+    pub fn jumps(&self) -> [Option<f64>; 8] {
+        let t = self.duration();
+        let mut out = [None; 8];
+        out[0] = Some(0.0);
+        out[1] = Some(t);
+        match *self {
+            TimeLaw::Trapezoidal { accel_fraction, .. } => {
+                let ta = accel_fraction * t;
+                out[2] = Some(ta);
+                out[3] = Some(t - ta);
+            }
+            TimeLaw::SCurve { accel_fraction, jerk_fraction, .. } => {
+                let (ta, tj) = (accel_fraction * t, jerk_fraction * accel_fraction * t);
+                for (slot, b) in out[2..].iter_mut().zip([tj, ta - tj, ta, t - ta, t - ta + tj, t - tj]) {
+                    *slot = Some(b);
+                }
+            }
+            TimeLaw::Quintic { .. } | TimeLaw::Cycloidal { .. } => {}
+        }
+        out
     }
 
     /// Checks the law's numbers; [`TimeLaw::at`] assumes a law that passed.
@@ -362,7 +391,7 @@ mod tests {
             let law = TimeLaw::of_kind(kind, 1.0).unwrap();
             for name in names.iter().filter(|n| !law.param_names().contains(n)) {
                 let mut l = law;
-                assert_eq!(l.set_param(name, 0.3), Err(crate::UnknownParam), "{kind}.{name}");
+                assert_eq!(l.set_param(name, 0.3), Err(NotALawParam), "{kind}.{name}");
                 assert_eq!((l, l.param(name)), (law, None), "{kind}.{name}");
             }
         }
@@ -377,5 +406,45 @@ mod tests {
         law.set_param("T", -2.0).unwrap();
         assert_eq!(law.validate(), Err(TimeLawError::Duration));
         assert_eq!(TimeLawError::Duration.to_string(), "the duration T must be a finite number of seconds > 0");
+    }
+
+    /// `jumps` lists exactly the times where s'' or s''' jumps: across each one they change, and
+    /// between neighbouring ones the law has no jump (sampled finely).
+    #[test]
+    fn jumps_are_where_the_law_jumps() {
+        for kind in TimeLaw::KINDS {
+            let law = TimeLaw::of_kind(kind, 0.9).unwrap();
+            let jump = |a: PathParameter, b: PathParameter| (a.dds - b.dds).abs() + (a.ddds - b.ddds).abs();
+            let mut times = [f64::NAN; 8];
+            let mut n = 0;
+            for b in law.jumps().into_iter().flatten() {
+                times[n] = b;
+                n += 1;
+            }
+            let times = &mut times[..n];
+            times.sort_by(|a, b| a.total_cmp(b));
+            let eps = 1e-9;
+            for &b in times.iter() {
+                assert!(jump(law.at(b - eps), law.at(b + eps)) > 1e-3, "{kind}: no jump at {b}");
+            }
+            // Between neighbouring jumps the second and third derivatives change by far less from
+            // sample to sample than across a jump: by under half their largest magnitude.
+            let samples: Vec<PathParameter> = (0..=2000).map(|i| law.at(0.9 * i as f64 / 2000.0)).collect();
+            let peak = |f: fn(&PathParameter) -> f64| samples.iter().map(|p| f(p).abs()).fold(0.0, f64::max);
+            let (dds_max, ddds_max) = (peak(|p| p.dds), peak(|p| p.ddds));
+            for w in times.windows(2) {
+                let (lo, hi) = (w[0] + eps, w[1] - eps);
+                let grid: Vec<f64> = (0..=200).map(|i| lo + (hi - lo) * i as f64 / 200.0).collect();
+                for pair in grid.windows(2) {
+                    let (a, b) = (law.at(pair[0]), law.at(pair[1]));
+                    assert!(
+                        (a.dds - b.dds).abs() <= 0.5 * dds_max && (a.ddds - b.ddds).abs() <= 0.5 * ddds_max,
+                        "{kind}: a jump between {} and {}",
+                        pair[0],
+                        pair[1]
+                    );
+                }
+            }
+        }
     }
 }

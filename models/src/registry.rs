@@ -93,7 +93,19 @@ mod tests {
 
     #[test]
     fn every_entry_is_visited_as_its_own_model_with_its_own_sizes() {
-        assert_eq!(names().collect::<Vec<_>>(), ["paper_4link", "puma560", "planar_2r", "panda"]);
+        assert_eq!(
+            names().collect::<Vec<_>>(),
+            [
+                "paper_4link",
+                "puma560",
+                "planar_2r",
+                "panda",
+                "paper_4link_timed",
+                "puma560_line",
+                "puma560_circle",
+                "planar_2r_line"
+            ]
+        );
         for e in ENTRIES {
             let (n, m, name) = visit(e.name, Sizes).expect("registered");
             assert_eq!(name, e.name);

@@ -49,7 +49,7 @@ impl<const N: usize, const M: usize> Model<N, M> for Fixed<N, M> {
     /// into its equations); the time law's numbers (`T`, the fractions) are its parameters.
     fn set_param(&mut self, name: &str, value: f64) -> Result<(), UnknownParam> {
         match &mut self.model.time_law {
-            Some(law) => law.set_param(name, value),
+            Some(law) => law.set_param(name, value).map_err(|_| UnknownParam),
             None => Err(UnknownParam),
         }
     }

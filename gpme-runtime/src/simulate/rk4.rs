@@ -33,7 +33,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         p: &Problem<Mo, E, N>,
         s: &State<N>,
     ) -> Result<(State<N>, RightHandSide<N, M>), SimError<N>> {
-        let k1 = self.evaluate(p, s)?;
+        let k1 = self.evaluate(p, &after_jump(p.model, s, self.settings.h))?;
         let next = self.advance(p, s, &k1, self.settings.h)?;
         Ok((next, k1))
     }
@@ -57,13 +57,27 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             }
             x
         };
+        // A jump of the time law's s'' or s''' inside the step: integrate up to it and on from it, so
+        // that no stage samples s'' across the jump (RK4 would lose its order there).
+        if let Some(b) = jump_within(p.model, s.t, h) {
+            let mid = self.advance(p, s, k1, b - s.t)?;
+            let k1m = self.evaluate(p, &after_jump(p.model, &mid, h)).map_err(|e| e.in_step_from(s))?;
+            let mut next = self.advance(p, &mid, &k1m, s.t + h - b).map_err(|e| e.in_step_from(s))?;
+            next.t = s.t + h;
+            return Ok(next);
+        }
         let in_step = |e: SimError<N>| e.in_step_from(s);
         let s2 = stage(k1, &s.qd, h / 2.0);
         let k2 = self.evaluate(p, &s2).map_err(in_step)?;
         let s3 = stage(&k2, &s2.qd, h / 2.0);
         let k3 = self.evaluate(p, &s3).map_err(in_step)?;
-        let s4 = stage(&k3, &s3.qd, h);
+        let mut s4 = stage(&k3, &s3.qd, h);
+        // Ending at a jump, the last stage takes s'' from before it.
+        if jump_at(p.model, s4.t).is_some() {
+            s4.t -= JUMP_NUDGE * h;
+        }
         let k4 = self.evaluate(p, &s4).map_err(in_step)?;
+        s4.t = s.t + h;
         let mut next = *s;
         next.t = s.t + h;
         for j in 0..N {
@@ -105,7 +119,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         for k in 0..n {
             // The sample at `s` is recorded as soon as its right-hand side is known, so that a
             // failure later in the step leaves the recorder ending at `s`, the error's `last`.
-            let eval = self.evaluate(p, &s)?;
+            let eval = self.evaluate(p, &after_jump(p.model, &s, h))?;
             recorder.record(p.model, &sample(p.model, &s, &eval)?);
             let length = if k < full { h } else { last_step.unwrap_or(h) };
             s = self.advance(p, &s, &eval, length)?;
@@ -138,4 +152,32 @@ fn sample<const N: usize, const M: usize, Mo: Model<N, M>>(
     eval: &RightHandSide<N, M>,
 ) -> Result<Sample<N, M>, SimError<N>> {
     Sample::new(model, s, eval).map_err(|reason| SimError::Singular { t: s.t, stage_t: s.t, reason, last: *s })
+}
+
+/// How far (in steps) a stage next to a jump of the time law is moved off it, to the side it belongs
+/// to: far above the round-off of `t`, far below anything else that depends on time.
+const JUMP_NUDGE: f64 = 1e-9;
+
+/// The jump of the model's time law at `t` (within round-off), if any.
+fn jump_at<const N: usize, const M: usize, Mo: Model<N, M>>(model: &Mo, t: f64) -> Option<f64> {
+    let law = model.time_law()?;
+    let tol = 1e-12 * (1.0 + t.abs());
+    law.jumps().into_iter().flatten().find(|b| (t - b).abs() <= tol)
+}
+
+/// The first jump of the model's time law strictly inside the step `(t, t + h)`.
+fn jump_within<const N: usize, const M: usize, Mo: Model<N, M>>(model: &Mo, t: f64, h: f64) -> Option<f64> {
+    let law = model.time_law()?;
+    let margin = JUMP_NUDGE * h;
+    law.jumps().into_iter().flatten().filter(|b| *b > t + margin && *b < t + h - margin).reduce(f64::min)
+}
+
+/// `s` itself, or, at a jump of `s''`, `s` a nudge later: the first stage of a step that starts
+/// at a jump takes `s''` from after it.
+fn after_jump<const N: usize, const M: usize, Mo: Model<N, M>>(model: &Mo, s: &State<N>, h: f64) -> State<N> {
+    let mut x = *s;
+    if jump_at(model, s.t).is_some() {
+        x.t += JUMP_NUDGE * h;
+    }
+    x
 }

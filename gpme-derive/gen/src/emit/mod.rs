@@ -257,7 +257,7 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
                     match name {
                         #(#pstrs => { self.params.#pnames = value; Ok(()) })*
                         _ => match &mut self.time_law {
-                            ::core::option::Option::Some(l) => l.set_param(name, value),
+                            ::core::option::Option::Some(l) => l.set_param(name, value).map_err(|_| ::gpme::runtime::UnknownParam),
                             ::core::option::Option::None => { let _ = value; Err(::gpme::runtime::UnknownParam) }
                         },
                     }

@@ -2,9 +2,13 @@
 //!
 //! Nothing is resolved here; names stay `Ident`s so that later stages can point at them.
 
+mod fields;
 mod task;
 
+pub use fields::{parse_fields, Field, Value};
 pub use task::{AxisDecl, Mode, PathDecl, TimeLawDecl};
+
+use fields::parse_value;
 
 use crate::num::Num;
 use proc_macro2::Span;
@@ -221,62 +225,6 @@ pub fn parse_expr(input: ParseStream) -> syn::Result<Ex> {
         let rhs = parse_term(input)?;
         lhs = Ex::Bin(Box::new(lhs), op, Box::new(rhs));
     }
-}
-
-/// `key: value` inside a braced block.
-#[derive(Clone, Debug)]
-pub struct Field {
-    pub key: Ident,
-    pub value: Value,
-}
-
-#[derive(Clone, Debug)]
-pub enum Value {
-    Expr(Ex),
-    /// `[e, e, e]`
-    List(Vec<Ex>, Span),
-    /// `{ key: value, ... }`
-    Block(Vec<Field>, Span),
-}
-
-impl Value {
-    pub fn span(&self) -> Span {
-        match self {
-            Value::Expr(e) => e.span(),
-            Value::List(_, s) | Value::Block(_, s) => *s,
-        }
-    }
-}
-
-fn parse_value(input: ParseStream) -> syn::Result<Value> {
-    if input.peek(syn::token::Bracket) {
-        let content;
-        let b = bracketed!(content in input);
-        let items: Punctuated<Ex, Token![,]> = Punctuated::parse_terminated_with(&content, parse_expr)?;
-        Ok(Value::List(items.into_iter().collect(), b.span.join()))
-    } else if input.peek(syn::token::Brace) {
-        let content;
-        let b = braced!(content in input);
-        Ok(Value::Block(parse_fields(&content)?, b.span.join()))
-    } else {
-        Ok(Value::Expr(parse_expr(input)?))
-    }
-}
-
-/// `key: value, key: value, ...` (trailing comma allowed).
-pub fn parse_fields(input: ParseStream) -> syn::Result<Vec<Field>> {
-    let mut fields = Vec::new();
-    while !input.is_empty() {
-        let key: Ident = input.parse()?;
-        input.parse::<Token![:]>().map_err(|e| syn::Error::new(e.span(), format!("expected `:` after `{key}`")))?;
-        let value = parse_value(input)?;
-        fields.push(Field { key, value });
-        if input.is_empty() {
-            break;
-        }
-        input.parse::<Token![,]>()?;
-    }
-    Ok(fields)
 }
 
 /// One `link revolute { ... }` or `link prismatic { ... }` row.
