@@ -21,7 +21,7 @@ fn states_file(name: &str, text: &str) -> String {
 fn list_names_every_model() {
     let (code, out, _) = gpme(&["list"]);
     assert_eq!(code, 0);
-    for name in ["paper_4link", "puma560", "planar_2r", "panda"] {
+    for name in gpme_models::registry::names() {
         assert!(out.contains(name), "{out}");
     }
 }
@@ -167,4 +167,43 @@ fn a_time_law_flag_is_refused_in_one_line_where_it_cannot_apply() {
         assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
         assert!(err.contains(expect), "{args:?}: {err}");
     }
+}
+
+/// A compiled timed model with its law and duration chosen on the command line: the run uses
+/// them (E at the closed form of the cycloid of 0.8 s, at rest at the end) and says so; a bad
+/// duration is one line naming the flag; `gpme list` names the model's task and law.
+#[test]
+fn a_compiled_timed_model_takes_its_law_from_the_command_line() {
+    let dir = std::env::temp_dir().join(format!("gpme-cli-{}-timed", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let d = dir.to_string_lossy().into_owned();
+    let (code, out, err) =
+        gpme(&["simulate", "planar_2r_line", "--time-law", "cycloidal", "--param", "T=0.8", "--out", &d]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("time law: cycloidal, T = 0.8 s"), "{out}");
+    let csv = std::fs::read_to_string(dir.join("nofriction.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (t, x, y) = (col("t"), col("E_x"), col("E_y"));
+    let mut worst = 0.0f64;
+    for row in lines {
+        let v: Vec<f64> = row.split(',').map(|c| c.parse().unwrap()).collect();
+        let u = (v[t] / 0.8).min(1.0);
+        let s = u - (2.0 * std::f64::consts::PI * u).sin() / (2.0 * std::f64::consts::PI);
+        worst = worst.max((v[x] - (1.2 - 0.6 * s)).abs()).max((v[y] - (0.4 + 0.6 * s)).abs());
+    }
+    assert!(worst < 1e-9, "E off the cycloidal line by {worst:e}");
+    let _ = std::fs::remove_dir_all(&dir);
+
+    let (code, _, err) = gpme(&["simulate", "planar_2r_line", "--param", "T=-1", "--out", &d]);
+    assert_eq!(code, 2);
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains("--param T"), "{err}");
+    assert!(!dir.exists(), "a refused run wrote {d}");
+
+    let (code, out, _) = gpme(&["list"]);
+    assert_eq!(code, 0);
+    let line = out.lines().find(|l| l.contains("planar_2r_line")).unwrap();
+    assert!(line.contains("E[x, y] follows line") && line.contains("quintic"), "{line}");
 }
