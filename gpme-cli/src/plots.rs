@@ -395,3 +395,18 @@ pub fn modes(path: &Path, cases: &[CaseResult], j: usize, from: f64) -> Result<(
     legend(&mut chart, SeriesLabelPosition::UpperLeft, Some(11))?;
     root.present().map_err(err)
 }
+
+#[cfg(test)]
+mod tests {
+    /// A coordinate held constant by a constraint, up to round-off, gets a readable axis; a
+    /// small quantity that varies (a residual of 1e-11) keeps its own scale.
+    #[test]
+    fn axis_ranges() {
+        let held = [0.5, 0.5 + 1e-16, 0.5 - 2e-16];
+        let (lo, hi) = super::range(&[&held]);
+        assert!(lo <= 0.475 && hi >= 0.525, "{lo} {hi}");
+        let residual = [1e-11, -3e-11, 2e-11];
+        let (lo, hi) = super::range(&[&residual]);
+        assert!(lo < -3e-11 && hi > 2e-11 && hi - lo < 1e-10, "{lo} {hi}");
+    }
+}
