@@ -7,9 +7,9 @@ use crate::time_law::describe;
 
 /// One model's line: coordinates, constraints, the operations of its terms, and its task
 /// patterns and time law when it declares them.
-fn line(name: &str, info: &ModelInfo) -> String {
+fn line(name: &str, width: usize, info: &ModelInfo) -> String {
     let mut s = format!(
-        "{:<12} {} coordinates ({}), {} constraints, M+h+g+A+b in {} operations",
+        "{:<width$} {} coordinates ({}), {} constraints, M+h+g+A+b in {} operations",
         name,
         info.coordinates.len(),
         info.coordinates.join(", "),
@@ -28,7 +28,8 @@ fn line(name: &str, info: &ModelInfo) -> String {
 
 /// One line per compiled model.
 pub fn text() -> String {
-    registry::ENTRIES.iter().map(|e| line(e.name, e.info)).collect()
+    let width = registry::ENTRIES.iter().map(|e| e.name.len()).max().unwrap_or(0);
+    registry::ENTRIES.iter().map(|e| line(e.name, width, e.info)).collect()
 }
 
 #[cfg(test)]
@@ -45,9 +46,9 @@ mod tests {
             time_law: Some(TimeLaw::Cycloidal { duration: 0.8 }),
             ..plain
         };
-        let l = line("timed", &timed);
+        let l = line("timed", 12, &timed);
         assert!(l.ends_with("; tasks: path: E follows line (timed), tool: link 4 z along [0, 0, 1]; time law: cycloidal, T = 0.8 s\n"), "{l}");
-        assert!(!line("plain", &plain).contains("tasks"), "{}", line("plain", &plain));
-        assert_eq!(line("plain", &plain).lines().count(), 1);
+        assert!(!line("plain", 12, &plain).contains("tasks"), "{}", line("plain", 12, &plain));
+        assert_eq!(line("plain", 12, &plain).lines().count(), 1);
     }
 }
