@@ -60,7 +60,8 @@ puma!(puma_helix,
 );
 paper!(paper_on_ellipse, constraint path: E on ellipse { center: [0, 0, z_a], a: a, b: b };);
 paper!(paper_on_circle, constraint path: E on circle { center: [0, 0, z_a], radius: a };);
-paper!(paper_on_line, constraint path: E on line { from: [-a, 0, z_a], to: [-a, 0.3, z_a] };);
+// A raw identifier as the task's name (its equations are `loop_1`, `loop_2`).
+paper!(paper_on_line, constraint r#loop: E on line { from: [-a, 0, z_a], to: [-a, 0.3, z_a] };);
 paper!(paper_on_helix, constraint path: E on helix { center: [0, 0, z_a], radius: a, pitch: 0.2, x_axis: [-1, 0, 0] };);
 
 /// A frictionless run from rest, the dependent coordinates solved from `guess`.
@@ -340,4 +341,20 @@ fn tool_tilt<const M: usize>(rec: &VecRecorder<6, M>) -> f64 {
 fn range_deg<const N: usize, const M: usize>(rec: &VecRecorder<N, M>, j: usize) -> (f64, f64) {
     let v = rec.samples.iter().map(|s| s.q[j].to_degrees());
     (v.clone().fold(f64::INFINITY, f64::min), v.fold(f64::NEG_INFINITY, f64::max))
+}
+
+/// A law with numbers it cannot run with (set through `set_param`, which does not check) is
+/// refused by the integrator before the first step, not run with a jumping `s`.
+#[test]
+fn a_bad_time_law_is_not_run() {
+    use gpme::runtime::{SimError, State, TimeLawError};
+    let mut model = planar_2r_line::Model::default();
+    model.set_param("T", -1.0).unwrap();
+    let problem = Problem { model: &model, drives: [Drive::None; 2], friction: None, extra: () };
+    let start = State { t: 0.0, q: [-0.26263589198648196, 1.4921438297562457], qd: [0.0; 2], z: [0.0; 2] };
+    let mut sim = Simulation::<2, 2>::new(Settings::default());
+    let mut rec = VecRecorder::default();
+    assert_eq!(sim.run(&problem, start, &mut rec), Err(SimError::BadTimeLaw(TimeLawError::Duration)));
+    assert!(rec.samples.is_empty());
+    assert_eq!(sim.step(&problem, &start).map(|_| ()), Err(SimError::BadTimeLaw(TimeLawError::Duration)));
 }

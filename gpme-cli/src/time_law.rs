@@ -50,13 +50,21 @@ fn untimed(model: &str) -> String {
     format!("--time-law: {model} has no timed pattern (`E follows SHAPE {{..}}`), so it has no time law to choose")
 }
 
-/// `--time-law KIND`: the law of that kind with the model's current duration (its fractions at
-/// the kind's defaults, to be set by `--param` afterwards).
+/// `--time-law KIND`: the law of that kind with the model's current duration and every number
+/// the two kinds share (the declared kind keeps all of its numbers); the others at the kind's
+/// defaults, to be set by `--param` afterwards.
 pub fn choose<const N: usize, const M: usize, Mo: Model<N, M>>(model: &mut Mo, kind: &str) -> Result<(), ToolError> {
     check_kind(kind)?;
     let name = model.info().name;
     let current = model.time_law().ok_or_else(|| ToolError(untimed(name)))?;
-    let law = TimeLaw::of_kind(kind, current.duration()).ok_or_else(|| ToolError(format!("--time-law: `{kind}`")))?;
+    let mut law =
+        TimeLaw::of_kind(kind, current.duration()).ok_or_else(|| ToolError(format!("--time-law: `{kind}`")))?;
+    for p in current.param_names() {
+        if let Some(v) = current.param(p) {
+            // A number the new kind does not have is not carried.
+            let _ = law.set_param(p, v);
+        }
+    }
     model.set_time_law(law).map_err(|_| ToolError(untimed(name)))
 }
 

@@ -5,6 +5,7 @@
 use gpme::runtime::TimeLaw;
 use serde_json::{json, Value};
 
+use super::tests::assert_refused;
 use super::ModelFile;
 
 const PLANAR: &str = include_str!("../../../models/data/planar_2r.json");
@@ -136,6 +137,23 @@ fn bad_pattern_entries_name_the_path_and_the_fix() {
         (
             "degenerate line",
             untimed(json!({"seam": {"point": "tip", "on": "line", "from": [1, 0, 0], "to": [1, 0, 0]}})),
+            "constraints.seam: a line needs `from` and `to` apart",
+        ),
+        (
+            "timed line of no length",
+            seam(|s| _ = s.insert("to".into(), s["from"].clone())),
+            "constraints.seam: a line needs `from` and `to` apart",
+        ),
+        (
+            "x_axis along the normal",
+            seam(|s| {
+                s.remove("from");
+                s.remove("to");
+                s.insert("follows".into(), json!("circle"));
+                s.insert("center".into(), json!([0, 0, 0]));
+                s.insert("radius".into(), json!(0.5));
+                s.insert("x_axis".into(), json!([0, 0, 2]));
+            }),
             "constraints.seam: is degenerate",
         ),
         (
@@ -205,17 +223,7 @@ fn bad_pattern_entries_name_the_path_and_the_fix() {
             "time_law.TT: unknown field `TT`, expected one of `law`, `T`",
         ),
     ];
-    let mut wrong = Vec::new();
-    for (what, v, expect) in cases {
-        match ModelFile::parse(&v.to_string()) {
-            Ok(_) => wrong.push(format!("{what}: accepted, expected `{expect}`")),
-            Err(e) if !e.to_string().contains(expect) || e.to_string().contains('\n') => {
-                wrong.push(format!("{what}: got `{e}`, expected `{expect}`"))
-            }
-            Err(_) => {}
-        }
-    }
-    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+    assert_refused(cases);
 }
 
 #[test]

@@ -218,6 +218,12 @@ fn pattern(scope: &Scope, name: &str, path: &str, e: &Map<String, Value>, out: &
             FileError::new(format!("{path}.{key}"), what)
         }
     })?;
+    if let gpme::runtime::pattern::Pattern::Line { from, to } = &curve {
+        let same = (0..3).all(|r| from[r].value.is_some() && from[r].value == to[r].value);
+        if same {
+            return fail(path, "a line needs `from` and `to` apart");
+        }
+    }
     let at = point(p);
     let residuals: Vec<(String, Text)> = if timed {
         let pos = curve.position(&Text::var("s"));

@@ -222,6 +222,21 @@ fn bad_files_name_the_path_and_the_fix() {
         ),
         ("no joints", with(p(), "joints", Some(json!([]))), "joints: a model needs at least one joint"),
     ];
+    assert_refused(cases);
+}
+
+#[test]
+fn a_repeated_key_is_an_error_not_the_last_one_wins() {
+    let text = PAPER.replacen("\"points\": {", "\"points\": {\n  \"E\": {\"link\": 1},", 1);
+    let err = ModelFile::parse(&text).unwrap_err().to_string();
+    assert!(err.contains("points: `E` appears twice: keep one"), "{err}");
+    let text = PAPER.replacen("\"name\": \"paper_4link\",", "\"name\": \"a\", \"name\": \"b\",", 1);
+    let err = ModelFile::parse(&text).unwrap_err().to_string();
+    assert!(err.contains("duplicate field `name`"), "{err}");
+}
+
+/// Every case is refused in one line that contains its expected text.
+pub(super) fn assert_refused(cases: Vec<(&str, Value, &str)>) {
     let mut wrong = Vec::new();
     for (what, v, expect) in cases {
         match ModelFile::parse(&v.to_string()) {
@@ -233,14 +248,4 @@ fn bad_files_name_the_path_and_the_fix() {
         }
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
-}
-
-#[test]
-fn a_repeated_key_is_an_error_not_the_last_one_wins() {
-    let text = PAPER.replacen("\"points\": {", "\"points\": {\n  \"E\": {\"link\": 1},", 1);
-    let err = ModelFile::parse(&text).unwrap_err().to_string();
-    assert!(err.contains("points: `E` appears twice: keep one"), "{err}");
-    let text = PAPER.replacen("\"name\": \"paper_4link\",", "\"name\": \"a\", \"name\": \"b\",", 1);
-    let err = ModelFile::parse(&text).unwrap_err().to_string();
-    assert!(err.contains("duplicate field `name`"), "{err}");
 }

@@ -176,3 +176,17 @@ fn describe_prints_every_number_with_its_unit() {
     assert_eq!(describe(&law), "s_curve, T = 1 s, accel_fraction = 0.25, jerk_fraction = 0.5");
     assert_eq!(describe(&TimeLaw::Quintic { duration: 0.8 }), "quintic, T = 0.8 s");
 }
+
+/// `--time-law` keeps the duration and the numbers the kinds share: the declared kind keeps
+/// all of its numbers, a trapezoid chosen over an S-curve keeps its accelerating fraction.
+#[test]
+fn choosing_a_kind_keeps_the_numbers_it_shares() {
+    let declared = TimeLaw::SCurve { duration: 0.9, accel_fraction: 0.3, jerk_fraction: 0.2 };
+    let mut m = timed(declared);
+    super::choose(&mut m, "s_curve").unwrap();
+    assert_eq!(m.time_law(), Some(declared));
+    super::choose(&mut m, "trapezoidal").unwrap();
+    assert_eq!(m.time_law(), Some(TimeLaw::Trapezoidal { duration: 0.9, accel_fraction: 0.3 }));
+    super::choose(&mut m, "quintic").unwrap();
+    assert_eq!(m.time_law(), Some(TimeLaw::Quintic { duration: 0.9 }));
+}

@@ -86,3 +86,20 @@ fn fields_are_checked() {
         assert_eq!(ShapeInfo::of(s.shape), ShapeInfo::by_name(s.name).unwrap());
     }
 }
+
+/// Points worked out by hand: the helix's angle and rise, an explicit `x_axis` (angle 90 deg is
+/// along `normal x x_axis`), the ellipse's axes.
+#[test]
+fn hand_computed_points() {
+    let v = Field::Vector;
+    let k = Field::Scalar;
+    let close = |a: [f64; 3], b: [f64; 3]| (0..3).all(|r| (a[r] - b[r]).abs() < 1e-15);
+    let helix = build(Shape::Helix, &[("center", v([0.0; 3])), ("radius", k(0.1)), ("pitch", k(0.05))]);
+    let c = 0.1 * core::f64::consts::FRAC_1_SQRT_2;
+    assert!(close(helix.position(&0.125), [c, c, 0.05 / 8.0]), "{:?}", helix.position(&0.125));
+    let circle = build(Shape::Circle, &[("center", v([0.0; 3])), ("radius", k(1.0)), ("x_axis", v([0.0, 2.0, 0.0]))]);
+    assert!(close(circle.position(&0.0), [0.0, 1.0, 0.0]), "{:?}", circle.position(&0.0));
+    assert!(close(circle.position(&0.25), [-1.0, 0.0, 0.0]), "{:?}", circle.position(&0.25));
+    let ellipse = build(Shape::Ellipse, &[("center", v([1.0, 0.0, 0.0])), ("a", k(2.0)), ("b", k(1.0))]);
+    assert!(close(ellipse.position(&0.0), [3.0, 0.0, 0.0]) && close(ellipse.position(&0.25), [1.0, 1.0, 0.0]));
+}

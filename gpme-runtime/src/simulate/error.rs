@@ -39,6 +39,8 @@ pub enum SimError<const N: usize> {
     /// Settings that cannot be integrated (non-positive or non-finite step, non-finite end time
     /// or one before the initial time).
     BadSettings,
+    /// The model's time law has numbers it cannot be run with (see [`crate::TimeLaw::validate`]).
+    BadTimeLaw(crate::TimeLawError),
 }
 
 impl<const N: usize> SimError<N> {
@@ -56,6 +58,7 @@ impl<const N: usize> SimError<N> {
                 SimError::ConstraintsNotSatisfied { t, stage_t, residual, last }
             }
             SimError::BadSettings => SimError::BadSettings,
+            SimError::BadTimeLaw(e) => SimError::BadTimeLaw(e),
         }
     }
 }
@@ -105,6 +108,7 @@ impl<const N: usize> core::fmt::Display for SimError<N> {
                 f,
                 "the step must be positive and finite, and the end time finite and not before the initial time"
             ),
+            SimError::BadTimeLaw(e) => write!(f, "the model's time law cannot be run: {e}"),
         }
     }
 }

@@ -33,8 +33,10 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         p: &Problem<Mo, E, N>,
         s: &State<N>,
     ) -> Result<(State<N>, RightHandSide<N, M>), SimError<N>> {
+        check_time_law(p.model)?;
         let k1 = self.evaluate(p, &after_jump(p.model, s, self.settings.h))?;
         let next = self.advance(p, s, &k1, self.settings.h)?;
+        self.steps += 1;
         Ok((next, k1))
     }
 
@@ -61,8 +63,9 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         // that no stage samples s'' across the jump (RK4 would lose its order there).
         if let Some(b) = jump_within(p.model, s.t, h) {
             let mid = self.advance(p, s, k1, b - s.t)?;
-            let k1m = self.evaluate(p, &after_jump(p.model, &mid, h)).map_err(|e| e.in_step_from(s))?;
-            let mut next = self.advance(p, &mid, &k1m, s.t + h - b).map_err(|e| e.in_step_from(s))?;
+            let rest = s.t + h - b;
+            let k1m = self.evaluate(p, &after_jump(p.model, &mid, rest)).map_err(|e| e.in_step_from(s))?;
+            let mut next = self.advance(p, &mid, &k1m, rest).map_err(|e| e.in_step_from(s))?;
             next.t = s.t + h;
             return Ok(next);
         }
@@ -73,8 +76,8 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         let k3 = self.evaluate(p, &s3).map_err(in_step)?;
         let mut s4 = stage(&k3, &s3.qd, h);
         // Ending at a jump, the last stage takes s'' from before it.
-        if jump_at(p.model, s4.t).is_some() {
-            s4.t -= JUMP_NUDGE * h;
+        if jump_at(p.model, s4.t, h) {
+            s4.t -= 2.0 * jump_tolerance(s4.t, h);
         }
         let k4 = self.evaluate(p, &s4).map_err(in_step)?;
         s4.t = s.t + h;
@@ -93,7 +96,6 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
                 SimError::ConstraintsNotSatisfied { t: s.t, stage_t: next.t, residual, last: *s }
             })?;
         }
-        self.steps += 1;
         Ok(next)
     }
 
@@ -113,6 +115,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         if !(h > 0.0 && h.is_finite() && t0.is_finite() && t_end >= t0 && t_end.is_finite()) {
             return Err(SimError::BadSettings);
         }
+        check_time_law(p.model)?;
         let (full, last_step) = step_plan(t_end - t0, h);
         let mut s = initial;
         let n = full + usize::from(last_step.is_some());
@@ -123,6 +126,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             recorder.record(p.model, &sample(p.model, &s, &eval)?);
             let length = if k < full { h } else { last_step.unwrap_or(h) };
             s = self.advance(p, &s, &eval, length)?;
+            self.steps += 1;
             // Times are set, not summed, so that they carry no accumulated round-off.
             s.t = if k + 1 == n { t_end } else { t0 + (k + 1) as f64 * h };
         }
@@ -154,30 +158,42 @@ fn sample<const N: usize, const M: usize, Mo: Model<N, M>>(
     Sample::new(model, s, eval).map_err(|reason| SimError::Singular { t: s.t, stage_t: s.t, reason, last: *s })
 }
 
-/// How far (in steps) a stage next to a jump of the time law is moved off it, to the side it belongs
-/// to: far above the round-off of `t`, far below anything else that depends on time.
-const JUMP_NUDGE: f64 = 1e-9;
-
-/// The jump of the model's time law at `t` (within round-off), if any.
-fn jump_at<const N: usize, const M: usize, Mo: Model<N, M>>(model: &Mo, t: f64) -> Option<f64> {
-    let law = model.time_law()?;
-    let tol = 1e-12 * (1.0 + t.abs());
-    law.jumps().into_iter().flatten().find(|b| (t - b).abs() <= tol)
+/// How close to a jump of the time law a time counts as at it, and half of how far a stage
+/// there is moved to the side it belongs to: a billionth of the step, far below anything else
+/// that depends on time, and never below the round-off of `t`.
+fn jump_tolerance(t: f64, h: f64) -> f64 {
+    (1e-9 * h).max(16.0 * f64::EPSILON * t.abs().max(1.0))
 }
 
-/// The first jump of the model's time law strictly inside the step `(t, t + h)`.
+/// A law whose numbers fail [`crate::TimeLaw::validate`] is not run: `s` would jump.
+fn check_time_law<const N: usize, const M: usize, Mo: Model<N, M>>(model: &Mo) -> Result<(), SimError<N>> {
+    match model.time_law() {
+        Some(law) => law.validate().map_err(SimError::BadTimeLaw),
+        None => Ok(()),
+    }
+}
+
+/// Whether `t` is at a jump of the model's time law.
+fn jump_at<const N: usize, const M: usize, Mo: Model<N, M>>(model: &Mo, t: f64, h: f64) -> bool {
+    let Some(law) = model.time_law() else { return false };
+    let tol = jump_tolerance(t, h);
+    law.jumps().into_iter().flatten().any(|b| (t - b).abs() <= tol)
+}
+
+/// The first jump of the model's time law inside the step `(t, t + h)`, farther than the
+/// tolerance from both ends (a jump within it is the end's, see [`jump_at`]).
 fn jump_within<const N: usize, const M: usize, Mo: Model<N, M>>(model: &Mo, t: f64, h: f64) -> Option<f64> {
     let law = model.time_law()?;
-    let margin = JUMP_NUDGE * h;
-    law.jumps().into_iter().flatten().filter(|b| *b > t + margin && *b < t + h - margin).reduce(f64::min)
+    let (lo, hi) = (t + jump_tolerance(t, h), t + h - jump_tolerance(t + h, h));
+    law.jumps().into_iter().flatten().filter(|b| *b > lo && *b < hi).reduce(f64::min)
 }
 
-/// `s` itself, or, at a jump of `s''`, `s` a nudge later: the first stage of a step that starts
-/// at a jump takes `s''` from after it.
+/// `s` itself, or, at a jump of the time law, `s` moved past it: the first stage of a step of
+/// length `h` that starts at a jump takes `s''` from after it.
 fn after_jump<const N: usize, const M: usize, Mo: Model<N, M>>(model: &Mo, s: &State<N>, h: f64) -> State<N> {
     let mut x = *s;
-    if jump_at(model, s.t).is_some() {
-        x.t += JUMP_NUDGE * h;
+    if jump_at(model, s.t, h) {
+        x.t += 2.0 * jump_tolerance(s.t, h);
     }
     x
 }

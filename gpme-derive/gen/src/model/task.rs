@@ -135,7 +135,8 @@ fn point_coord(p: PointId, span: Span) -> [Sym; 3] {
 }
 
 fn equation(name: &Ident, suffix: &str, lhs: Sym) -> Constraint {
-    let name = Ident::new(&format!("{name}_{suffix}"), name.span());
+    // `format_ident!` drops a raw identifier's `r#`, which `Ident::new` would reject.
+    let name = quote::format_ident!("{}_{}", name, suffix, span = name.span());
     Constraint { name, lhs: lhs.e, rhs: Expr::zero() }
 }
 
@@ -159,8 +160,11 @@ pub(super) fn lower_path(
         );
         return (vec![], None, String::new());
     };
-    for f in &d.fields {
+    for (i, f) in d.fields.iter().enumerate() {
         let k = f.key.to_string();
+        if d.fields[..i].iter().any(|g| g.key == f.key) {
+            cx.error(f.key.span(), format!("`{k}` is given twice"));
+        }
         if info.field(&k).is_none() {
             let names: Vec<&str> = info.fields.iter().map(|f| f.name).collect();
             cx.error(
@@ -203,6 +207,22 @@ pub(super) fn lower_path(
         }
         if let Some(v) = v {
             values.push((fi.name, v));
+        }
+    }
+    let value_of = |name: &str| match values.iter().find(|(n, _)| *n == name) {
+        Some((_, Field::Vector(v))) => Some([v[0].value?, v[1].value?, v[2].value?]),
+        _ => None,
+    };
+    if let (Some(x), Some(n)) = (value_of("x_axis"), value_of("normal").or(Some([0.0, 0.0, 1.0]))) {
+        let c = [x[1] * n[2] - x[2] * n[1], x[2] * n[0] - x[0] * n[2], x[0] * n[1] - x[1] * n[0]];
+        let (cn, xn, nn) = (
+            c.iter().map(|v| v * v).sum::<f64>(),
+            x.iter().map(|v| v * v).sum::<f64>(),
+            n.iter().map(|v| v * v).sum::<f64>(),
+        );
+        if cn <= 1e-12 * xn * nn {
+            let span = d.fields.iter().find(|f| f.key == "x_axis").map_or(d.fields_span, |f| f.value.span());
+            cx.error(span, "`x_axis` lies along `normal`: give a direction in the curve's plane");
         }
     }
     let built = Pattern::build(info.shape, |fi| values.iter().find(|(n, _)| *n == fi.name).map(|(_, v)| v.clone()));
@@ -304,8 +324,12 @@ pub(super) fn lower_axis(
     let mut unit = [zero(), zero(), zero()];
     unit[r] = Expr::Num(Num::ONE, d.axis.span());
     let points = vec![
-        Point { name: Ident::new(&format!("{name}_origin"), name.span()), link, position: [zero(), zero(), zero()] },
-        Point { name: Ident::new(&format!("{name}_axis"), name.span()), link, position: unit },
+        Point {
+            name: quote::format_ident!("{}_origin", name, span = name.span()),
+            link,
+            position: [zero(), zero(), zero()],
+        },
+        Point { name: quote::format_ident!("{}_axis", name, span = name.span()), link, position: unit },
     ];
     let origin = point_coord(PointId::new(first_point), d.axis.span());
     let tip = point_coord(PointId::new(first_point + 1), d.axis.span());
@@ -350,8 +374,12 @@ pub(super) fn time_law(cx: &mut Ctxt, d: &TimeLawDecl) -> Option<TimeLawDef> {
     };
     let mut def = TimeLawDef { kind, duration: 0.0, accel_fraction: 0.25, jerk_fraction: 0.25 };
     let mut has_t = false;
-    for f in &d.fields {
+    for (i, f) in d.fields.iter().enumerate() {
         let k = f.key.to_string();
+        if d.fields[..i].iter().any(|g| g.key == f.key) {
+            cx.error(f.key.span(), format!("`{k}` is given twice"));
+            continue;
+        }
         if !keys.contains(&k.as_str()) {
             cx.error(
                 f.key.span(),

@@ -262,6 +262,17 @@ pub fn validate(d: Decl) -> syn::Result<Model> {
         }
     }
     let time_law = d.time_law.as_ref().and_then(|t| task::time_law(&mut cx, t));
+    // The law's numbers are parameters of the model too (`set_param("T", ..)`).
+    if time_law.is_some() {
+        for p in &params {
+            if ["T", "accel_fraction", "jerk_fraction"].contains(&p.name.to_string().as_str()) {
+                cx.error(
+                    p.name.span(),
+                    format!("`{}` names a number of the time law: choose another name for this parameter", p.name),
+                );
+            }
+        }
+    }
     match (&d.time_law, timed) {
         (None, Some(span)) => cx.error(
             span,

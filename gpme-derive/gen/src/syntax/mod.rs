@@ -394,7 +394,16 @@ impl Parse for Decl {
                     input.parse::<Token![;]>()?;
                     d.constraints.push(ConstraintDecl { name, body });
                 }
-                "time_law" if input.peek(Token![:]) => d.time_law = Some(task::parse_time_law(kw, input)?),
+                "time_law" if input.peek(Token![:]) => {
+                    let law = task::parse_time_law(kw, input)?;
+                    if d.time_law.is_some() {
+                        return Err(syn::Error::new(
+                            law.kw.span(),
+                            "a model has one time law: remove this second `time_law:`",
+                        ));
+                    }
+                    d.time_law = Some(law);
+                }
                 _ if input.peek(Token![:]) => {
                     input.parse::<Token![:]>()?;
                     let value = parse_value(input)?;
