@@ -7,7 +7,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use gpme::runtime::Stabilization;
 use gpme_models::registry;
 
-use crate::commands::{bench, equations, eval, list, patterns, simulate};
+use crate::commands::{bench, equations, eval, fastest, list, patterns, simulate};
 use crate::limits::Limits;
 use crate::model_file::{FrictionChoice, BAUMGARTE};
 use crate::names::unknown_model;
@@ -100,6 +100,20 @@ enum Command {
         study: StudyArgs,
         #[arg(long)]
         limits: String,
+    },
+    /// The shortest duration T of a timed model's law at which every limit holds: a scan, then
+    /// bisection, then one verifying run; exit 1 when no T in the range is feasible.
+    Fastest {
+        #[command(flatten)]
+        study: StudyArgs,
+        #[arg(long)]
+        limits: String,
+        /// LO,HI in s (default: the model's T, or --param T, / 8 to 4x it).
+        #[arg(long, value_name = "LO,HI", allow_hyphen_values = true)]
+        range: Option<String>,
+        /// Bisection tolerance in s.
+        #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
+        tolerance: f64,
     },
     /// Median ns per evaluation of the generated and numeric terms, and the time of a full run.
     Bench {
@@ -215,6 +229,16 @@ fn run(cli: Cli) -> Result<(), Fail> {
             let (text, exceeded) = simulate::check_report(&s);
             emit(&text)?;
             if exceeded {
+                return Err(Fail(String::new()));
+            }
+        }
+        Command::Fastest { study, limits, range, tolerance } => {
+            let opts = options(study, Some(&limits))?;
+            let range = range.as_deref().map(fastest::parse_range).transpose()?;
+            let a = fastest::fastest(&opts, &fastest::Search { range, tolerance })?;
+            let (text, found) = fastest::report(&a);
+            emit(&text)?;
+            if !found {
                 return Err(Fail(String::new()));
             }
         }

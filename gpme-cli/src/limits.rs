@@ -63,6 +63,20 @@ pub struct Limits {
     pub constraints: ConstraintLimits,
 }
 
+/// One limit of a file against a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Measured {
+    pub what: String,
+    pub limit: f64,
+    /// The largest |value| (for a travel, the excursion nearest its bound).
+    pub peak: f64,
+    /// `limit - peak` (for a travel, the distance to the nearer bound): negative when exceeded.
+    pub margin: f64,
+    /// When the peak is reached (s).
+    pub at: f64,
+    pub violation: Option<Violation>,
+}
+
 /// One exceeded limit.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Violation {
@@ -119,17 +133,39 @@ impl Limits {
     /// Every exceeded limit of a run, in the order of the file. A value that is not a number
     /// exceeds every limit (its peak is then NaN).
     pub fn check(&self, tr: &Trajectory) -> Vec<Violation> {
+        self.measure(tr).into_iter().filter_map(|m| m.violation).collect()
+    }
+
+    /// Every limit of the file against a run, in the order of the file: its peak, its margin,
+    /// and its [`Violation`] when exceeded.
+    pub fn measure(&self, tr: &Trajectory) -> Vec<Measured> {
         let mut out = Vec::new();
-        let test = |what: String, limit: Option<f64>, series: &[f64]| -> Option<Violation> {
+        let test = |what: String, limit: Option<f64>, series: &[f64]| -> Option<Measured> {
             let limit = limit?;
-            let i = series.iter().position(|v| v.is_nan() || v.abs() > limit)?;
             let peak = series.iter().try_fold(0.0f64, |m, v| (!v.is_nan()).then(|| m.max(v.abs()))).unwrap_or(f64::NAN);
-            Some(Violation { what, limit, peak, excess: peak - limit, first_at: tr.t[i] })
+            let at = series.iter().position(|v| v.abs() == peak).map_or(f64::NAN, |i| tr.t[i]);
+            let violation = series.iter().position(|v| v.is_nan() || v.abs() > limit).map(|i| Violation {
+                what: what.clone(),
+                limit,
+                peak,
+                excess: peak - limit,
+                first_at: tr.t[i],
+            });
+            Some(Measured { what, limit, peak, margin: limit - peak, at, violation })
         };
         for (name, l) in &self.joints {
             let Some(j) = tr.coordinates.iter().position(|c| c == name) else { continue };
             if let Some(range) = l.position {
-                out.extend(travel(tr, j, range));
+                let q = &tr.q[j];
+                let (lo, hi) = q.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+                let (limit, peak, margin) = if range[1] - hi <= lo - range[0] {
+                    (range[1], hi, range[1] - hi)
+                } else {
+                    (range[0], lo, lo - range[0])
+                };
+                let at = q.iter().position(|v| *v == peak).map_or(f64::NAN, |i| tr.t[i]);
+                let violation = travel(tr, j, range);
+                out.push(Measured { what: format!("joint {name} position"), limit, peak, margin, at, violation });
             }
             out.extend(test(format!("joint {name} velocity"), l.velocity, &tr.qd[j]));
             out.extend(test(format!("joint {name} acceleration"), l.acceleration, &tr.qdd[j]));
