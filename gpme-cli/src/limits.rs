@@ -240,4 +240,17 @@ mod tests {
         assert!(l.check(&run(vec![0.0, 0.3, 0.6], vec![0.0; 3])).is_empty());
         assert!(Limits::parse("[joints.z4]\nposition = [1.0, 0.5]\n", &["z4".into()], &[]).is_err());
     }
+
+    #[test]
+    fn measure_gives_every_limit_its_peak_and_margin() {
+        let l = Limits::parse("[joints.z4]\nposition = [0.0, 0.6]\nvelocity = 1.0\n", &["z4".into()], &[]).unwrap();
+        let m = l.measure(&run(vec![0.1, 0.5, 0.2], vec![0.3, -0.8, 0.2]));
+        assert_eq!(m.len(), 2, "{m:?}");
+        assert_eq!((m[0].limit, m[0].peak, m[0].at), (0.6, 0.5, 0.1));
+        assert!((m[0].margin - 0.1).abs() < 1e-12 && m[0].violation.is_none());
+        assert_eq!((m[1].peak, m[1].at, m[1].violation.clone()), (0.8, 0.1, None));
+        assert!((m[1].margin - 0.2).abs() < 1e-12);
+        let over = l.measure(&run(vec![0.1; 3], vec![0.3, -1.5, 0.2]));
+        assert!(over[1].margin < 0.0 && over[1].violation.as_ref().unwrap().first_at == 0.1);
+    }
 }
