@@ -129,7 +129,7 @@ pub fn fastest(opts: &Options, search: &Search) -> Result<Answer, ToolError> {
         scan.push(trial(opts, t, margin)?.0);
     }
     let first = scan.iter().position(|s| s.feasible);
-    let non_monotone = first.is_some_and(|f| scan[f..].iter().any(|s| !s.feasible));
+    let non_monotone = non_monotone(&scan.iter().map(|s| s.feasible).collect::<Vec<_>>());
     let bound = kinematic_bound(&limits, &coordinates, &scan);
     let mut answer = Answer {
         model: opts.model.clone(),
@@ -164,6 +164,11 @@ pub fn fastest(opts: &Options, search: &Search) -> Result<Answer, ToolError> {
     answer.verified = Some((tr, measured.collect()));
     answer.t_star = Some(feasible);
     Ok(answer)
+}
+
+/// Whether a feasible point (in increasing `T`) lies below an infeasible one.
+fn non_monotone(feasible: &[bool]) -> bool {
+    feasible.iter().position(|f| *f).is_some_and(|first| feasible[first..].iter().any(|f| !f))
 }
 
 /// The time law's kinematic lower bound on `T` from the joints' velocity and acceleration limits
@@ -275,4 +280,36 @@ fn describe(t: &Trial) -> String {
         s += &format!("  {case}: the run stopped early: {why}\n");
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn trial(t: f64, feasible: bool) -> Trial {
+        Trial { t, feasible, violations: vec![], stopped: vec![], scaled: vec![] }
+    }
+
+    #[test]
+    fn a_feasible_duration_below_an_infeasible_one_is_reported() {
+        assert!(!non_monotone(&[false, false, true, true]));
+        assert!(!non_monotone(&[false, false]));
+        assert!(non_monotone(&[false, true, false, true]));
+        let scan = vec![trial(0.1, false), trial(0.2, true), trial(0.4, false), trial(0.8, true)];
+        let a = Answer {
+            model: "m".into(),
+            reference_t: 1.0,
+            margin: 0.0,
+            range: (0.1, 0.8),
+            tolerance: 1e-3,
+            scan,
+            bisection: vec![trial(0.15, false), trial(0.175, true)],
+            t_star: Some(0.175),
+            verified: None,
+            non_monotone: true,
+            bound: Err("none".into()),
+        };
+        let (text, found) = report(&a);
+        assert!(found && text.contains("not monotone") && text.contains("binding at T = 0.150000"), "{text}");
+    }
 }
