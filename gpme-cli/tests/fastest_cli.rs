@@ -77,3 +77,26 @@ fn bad_input_is_one_line_naming_the_flag_with_exit_2() {
     assert_eq!((code, err.lines().count()), (2, 1), "{err}");
     assert!(err.contains("limits file"), "{err}");
 }
+
+/// The law chosen on the command line is the one searched: with the cycloid (a higher peak
+/// acceleration than the quintic for the same T) the answer is longer, and `check` with the
+/// same law holds at it and fails 5 % below it.
+#[test]
+fn the_search_uses_the_time_law_of_the_command_line() {
+    let t_star = |extra: &[&str]| -> f64 {
+        let mut args = vec!["fastest", "puma560_line", "--limits", LIMITS];
+        args.extend_from_slice(extra);
+        let (code, out, err) = gpme(&args);
+        assert_eq!(code, 0, "{out}{err}");
+        let line = out.lines().find(|l| l.starts_with("T* = ")).unwrap_or_else(|| panic!("{out}"));
+        line["T* = ".len()..].split(' ').next().unwrap().parse().unwrap()
+    };
+    let (quintic, cycloid) = (t_star(&[]), t_star(&["--time-law", "cycloidal"]));
+    assert!(cycloid > quintic, "cycloidal {cycloid} s, quintic {quintic} s");
+    let check = |t: f64| {
+        let param = format!("T={t}");
+        let args = ["check", "puma560_line", "--limits", LIMITS, "--time-law", "cycloidal", "--param", &param];
+        gpme(&args).0
+    };
+    assert_eq!((check(cycloid), check(0.95 * cycloid)), (0, 1));
+}

@@ -103,8 +103,10 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
     /// Steps are `settings.h` long and step `k` ends at `initial.t + k h`; when `t_end` is not a
     /// whole number of steps after `initial.t` the last step is shortened to end exactly at
     /// `t_end` (a remainder of at most `1e-9 h` counts as none, so round-off in `t_end / h` never
-    /// adds a sliver of a step). On error the recorder holds the trajectory up to the error's
-    /// `last` state (see [`SimError`]).
+    /// adds a sliver of a step). A step across which the model's time law jumps (see
+    /// [`crate::TimeLaw::jumps`]) is integrated in parts that end at the jumps; its samples stay
+    /// on the grid. On error the recorder holds the trajectory up to the error's `last` state
+    /// (see [`SimError`]).
     pub fn run<Mo: Model<N, M>, E: Forces<N>, R: Recorder<N, M>>(
         &mut self,
         p: &Problem<Mo, E, N>,
