@@ -65,6 +65,8 @@ fn paper_4link_matches_numeric_path() {
     let g = Generated::<_, 4, 2>(gpme_models::paper_4link::Model::default());
     let worst = compare(&g, &load("paper_4link.json"), 1, 200);
     eprintln!("paper_4link: worst relative difference {worst:e}");
+    // `compare` fails on the first field that differs; the worst difference is bounded here too.
+    assert!(worst < 1e-10, "{worst:e}");
 }
 
 #[test]
@@ -72,6 +74,8 @@ fn puma560_matches_numeric_path() {
     let g = Generated::<_, 6, 0>(gpme_models::puma560::Model::default());
     let worst = compare(&g, &load("puma560.json"), 2, 200);
     eprintln!("puma560: worst relative difference {worst:e}");
+    // `compare` fails on the first field that differs; the worst difference is bounded here too.
+    assert!(worst < 1e-10, "{worst:e}");
 }
 
 #[test]
@@ -79,6 +83,8 @@ fn planar_2r_matches_numeric_path() {
     let g = Generated::<_, 2, 0>(gpme_models::planar_2r::Model::default());
     let worst = compare(&g, &load("planar_2r.json"), 3, 200);
     eprintln!("planar_2r: worst relative difference {worst:e}");
+    // `compare` fails on the first field that differs; the worst difference is bounded here too.
+    assert!(worst < 1e-10, "{worst:e}");
 }
 
 #[test]
@@ -86,6 +92,8 @@ fn panda_matches_numeric_path() {
     let g = Generated::<_, 7, 0>(gpme_models::panda::Model::default());
     let worst = compare(&g, &load("panda.json"), 4, 200);
     eprintln!("panda: worst relative difference {worst:e}");
+    // `compare` fails on the first field that differs; the worst difference is bounded here too.
+    assert!(worst < 1e-10, "{worst:e}");
 }
 
 /// The task models of the library against their data files, whose patterns the numeric path
@@ -107,5 +115,6 @@ fn task_models_match_numeric_path() {
             compare_at(&Generated::<_, 6, 5>(puma560_circle::Model::default()), &load("puma560_circle.json"), 8, 50, t),
         ];
         eprintln!("task models at t = {t}: worst relative differences {worst:?}");
+        assert!(worst.iter().all(|w| *w < 1e-10), "{worst:?}");
     }
 }
