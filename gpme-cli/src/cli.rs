@@ -5,12 +5,10 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use gpme::runtime::Stabilization;
-use gpme_models::registry;
 
-use crate::commands::{bench, equations, eval, fastest, list, patterns, simulate};
+use crate::commands::{bench, equations, eval, fastest, list, patterns, simulate, sweep};
 use crate::limits::Limits;
 use crate::model_file::{FrictionChoice, BAUMGARTE};
-use crate::names::unknown_model;
 use crate::select;
 use crate::ToolError;
 
@@ -115,12 +113,36 @@ enum Command {
         #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
         tolerance: f64,
     },
+    /// Run every case of a sweep spec (a grid of run-time parameters) in parallel: results.csv,
+    /// summary.json and figures; `gpme sweep merge` joins the outputs of shards.
+    #[command(args_conflicts_with_subcommands = true)]
+    Sweep {
+        #[command(subcommand)]
+        merge: Option<SweepCommand>,
+        /// The spec (TOML; docs/sweeps.md).
+        spec: Option<String>,
+        /// Output folder.
+        #[arg(long, default_value = "sweep")]
+        out: String,
+        /// Threads (default: every core).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Run only the cases with id mod N = K (a job array's task K of N).
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        /// Keep each case's CSV in OUT/runs/.
+        #[arg(long)]
+        save_runs: bool,
+    },
     /// Median ns per evaluation of the generated and numeric terms, and the time of a full run.
     Bench {
         model: String,
-        /// Print {"generated_terms_ns", "numeric_terms_ns", "ratio", "full_run_ms"}.
+        /// Print {"generated_terms_ns", "numeric_terms_ns", "ratio", "full_run_ms", "sweep_cases_per_s", ...}.
         #[arg(long)]
         json: bool,
+        /// Cases of the sweep whose throughput is measured (0: none).
+        #[arg(long, default_value_t = 200)]
+        sweep_cases: usize,
     },
     /// Name the compiled models, with their task patterns and time laws.
     List,
@@ -143,6 +165,18 @@ enum Command {
         /// LaTeX instead of text.
         #[arg(long)]
         latex: bool,
+    },
+}
+
+#[derive(Subcommand, Debug)]
+enum SweepCommand {
+    /// Join the outputs of a spec's shards into one result, as the unsharded run writes it.
+    Merge {
+        /// The shards' output folders.
+        #[arg(required = true)]
+        dirs: Vec<String>,
+        #[arg(long)]
+        out: String,
     },
 }
 
@@ -189,7 +223,7 @@ fn options(a: StudyArgs, limits: Option<&str>) -> Result<simulate::Options, Fail
     }
     if let Some(path) = limits {
         let text = std::fs::read_to_string(path).map_err(|e| Fail(format!("cannot read limits file `{path}`: {e}")))?;
-        let (coords, points) = model_names(&a.model)?;
+        let (coords, points) = select::names(&a.model)?;
         let l = Limits::parse(&text, &coords, &points)
             .map_err(|e| Fail(format!("limits file `{path}`: {}", e.trim().replace('\n', " "))))?;
         o.limits = Some(l);
@@ -197,19 +231,6 @@ fn options(a: StudyArgs, limits: Option<&str>) -> Result<simulate::Options, Fail
     o.swap_mu = matches!(a.lugre_mu, LugreMu::Swapped);
     o.progress = simulate::stderr_is_terminal();
     Ok(o)
-}
-
-/// Coordinate and point names of a model, for checking a limits file before the run.
-fn model_names(model: &str) -> Result<(Vec<String>, Vec<String>), Fail> {
-    if select::is_file(model) {
-        let m = select::numeric_model(model)?;
-        return Ok((m.coordinates.clone(), m.points.iter().map(|p| p.name.clone()).collect()));
-    }
-    let info = registry::entry(model).ok_or_else(|| Fail(unknown_model(model)))?.info;
-    Ok((
-        info.coordinates.iter().map(|c| c.to_string()).collect(),
-        info.points.iter().map(|p| p.name.to_string()).collect(),
-    ))
 }
 
 fn run(cli: Cli) -> Result<(), Fail> {
@@ -242,8 +263,23 @@ fn run(cli: Cli) -> Result<(), Fail> {
                 return Err(Fail(String::new()));
             }
         }
-        Command::Bench { model, json } => {
-            let b = bench::run(&model)?;
+        Command::Sweep { merge: Some(SweepCommand::Merge { dirs, out }), .. } => {
+            let (r, files) = sweep::merge_dirs(&dirs, &out)?;
+            emit(&sweep::report(&r, &out, files.len()))?;
+        }
+        Command::Sweep { merge: None, spec, out, jobs, shard, save_runs } => {
+            let Some(spec) = spec else {
+                return Err(Fail(
+                    "sweep: name a spec, e.g. gpme sweep examples/sweeps/paper_4link_ellipse.toml".into(),
+                ));
+            };
+            let shard = shard.as_deref().map(crate::sweep::spec::parse_shard).transpose()?;
+            let args = sweep::SweepArgs { spec, out: out.clone(), jobs, shard, save_runs, progress: true };
+            let (r, files) = sweep::sweep(&args)?;
+            emit(&sweep::report(&r, &out, files.len()))?;
+        }
+        Command::Bench { model, json, sweep_cases } => {
+            let b = bench::run(&model, sweep_cases)?;
             emit(&bench::text(&model, &b, json))?;
         }
         Command::List => emit(&list::text())?,

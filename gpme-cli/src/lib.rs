@@ -17,6 +17,7 @@ pub mod report;
 pub mod rng;
 pub mod select;
 pub mod study;
+pub mod sweep;
 pub mod time_law;
 pub mod trajectory;
 

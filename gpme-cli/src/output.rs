@@ -7,43 +7,51 @@ use crate::report::Study;
 use crate::trajectory::Trajectory;
 use crate::{fail, ToolError};
 
-impl Study {
-    /// Writes the CSVs, figures and `report.json` into `out`: first into a staging folder inside
-    /// it, then renamed into place, so a failure leaves no partial file behind.
-    pub fn write(&self, out: &Path) -> Result<Vec<PathBuf>, ToolError> {
-        std::fs::create_dir_all(out)
-            .map_err(|e| ToolError(format!("cannot create output folder `{}`: {e}", out.display())))?;
-        let staging = out.join(format!(".gpme-staging-{}", std::process::id()));
-        std::fs::create_dir_all(&staging)
-            .map_err(|e| ToolError(format!("cannot write into output folder `{}`: {e}", out.display())))?;
-        let result = self.write_files(&staging);
-        let files = match result {
-            Ok(files) => files,
-            Err(e) => {
-                let _ = std::fs::remove_dir_all(&staging);
-                return Err(e);
-            }
-        };
-        let names: Vec<_> = files.iter().map(|f| f.file_name().unwrap_or_default()).collect();
-        if let Some(k) = (1..names.len()).find(|&k| names[..k].contains(&names[k])) {
+/// Writes an output folder all or none: `write` puts every file (or folder) into a staging folder
+/// inside `out` and returns their paths; they are then renamed into place, and on any failure
+/// what was placed is taken back, so no partial output is left behind.
+pub fn place(
+    out: &Path,
+    write: impl FnOnce(&Path) -> Result<Vec<PathBuf>, ToolError>,
+) -> Result<Vec<PathBuf>, ToolError> {
+    std::fs::create_dir_all(out)
+        .map_err(|e| ToolError(format!("cannot create output folder `{}`: {e}", out.display())))?;
+    let staging = out.join(format!(".gpme-staging-{}", std::process::id()));
+    std::fs::create_dir_all(&staging)
+        .map_err(|e| ToolError(format!("cannot write into output folder `{}`: {e}", out.display())))?;
+    let files = match write(&staging) {
+        Ok(files) => files,
+        Err(e) => {
             let _ = std::fs::remove_dir_all(&staging);
-            return fail(format!("two outputs are named `{}`: nothing was written", names[k].to_string_lossy()));
+            return Err(e);
         }
-        let mut placed = Vec::new();
-        for (f, name) in files.iter().zip(&names) {
-            let dest = out.join(name);
-            if let Err(e) = std::fs::rename(f, &dest) {
-                // Take back what this run already placed, so that no partial study is left.
-                for p in &placed {
-                    let _ = std::fs::remove_file(p);
-                }
-                let _ = std::fs::remove_dir_all(&staging);
-                return fail(format!("cannot move `{}` into place: {e}", dest.display()));
-            }
-            placed.push(dest);
-        }
+    };
+    let names: Vec<_> = files.iter().map(|f| f.file_name().unwrap_or_default()).collect();
+    if let Some(k) = (1..names.len()).find(|&k| names[..k].contains(&names[k])) {
         let _ = std::fs::remove_dir_all(&staging);
-        Ok(placed)
+        return fail(format!("two outputs are named `{}`: nothing was written", names[k].to_string_lossy()));
+    }
+    let mut placed: Vec<PathBuf> = Vec::new();
+    for (f, name) in files.iter().zip(&names) {
+        let dest = out.join(name);
+        if let Err(e) = std::fs::rename(f, &dest) {
+            // Take back what this run already placed, so that no partial output is left.
+            for p in &placed {
+                let _ = if p.is_dir() { std::fs::remove_dir_all(p) } else { std::fs::remove_file(p) };
+            }
+            let _ = std::fs::remove_dir_all(&staging);
+            return fail(format!("cannot move `{}` into place: {e}", dest.display()));
+        }
+        placed.push(dest);
+    }
+    let _ = std::fs::remove_dir_all(&staging);
+    Ok(placed)
+}
+
+impl Study {
+    /// Writes the CSVs, figures and `report.json` into `out`, all or none ([`place`]).
+    pub fn write(&self, out: &Path) -> Result<Vec<PathBuf>, ToolError> {
+        place(out, |staging| self.write_files(staging))
     }
 
     fn write_files(&self, dir: &Path) -> Result<Vec<PathBuf>, ToolError> {

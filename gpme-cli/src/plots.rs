@@ -14,14 +14,14 @@ use crate::trajectory::Trajectory;
 /// The cases of a study as `(label, trajectory)`; colours follow the order.
 pub type Cases<'a> = [(&'a str, &'a Trajectory)];
 
-const COLOURS: [RGBColor; 3] = [RGBColor(200, 30, 30), RGBColor(20, 90, 200), RGBColor(30, 150, 60)];
+pub(crate) const COLOURS: [RGBColor; 3] = [RGBColor(200, 30, 30), RGBColor(20, 90, 200), RGBColor(30, 150, 60)];
 /// Lines are drawn from at most this many points (evenly strided), enough for the figures and
 /// keeping each SVG small; the CSV files hold every step.
 const MAX_POINTS: usize = 2500;
 
 type Result<T> = std::result::Result<T, String>;
 
-fn err<E: std::fmt::Display>(e: E) -> String {
+pub(crate) fn err<E: std::fmt::Display>(e: E) -> String {
     format!("drawing a figure failed: {e}")
 }
 
@@ -121,7 +121,7 @@ fn time_axes<'a>(
 }
 
 /// The legend of a panel, on a light box.
-fn legend<'a, X, Y>(
+pub(crate) fn legend<'a, X, Y>(
     chart: &mut ChartContext<'a, SVGBackend<'a>, Cartesian2d<X, Y>>,
     position: SeriesLabelPosition,
     font_size: Option<u32>,
@@ -138,7 +138,7 @@ where
     labels.draw().map_err(err)
 }
 
-fn grid(n: usize) -> (usize, usize) {
+pub(crate) fn grid(n: usize) -> (usize, usize) {
     let cols = if n <= 2 { n.max(1) } else { 2 };
     (n.div_ceil(cols), cols)
 }

@@ -2,6 +2,8 @@
 //! model file on the numeric path, with its sizes dispatched to const-generic code. Either way
 //! a [`Job`] gets a `Model<N, M>` and the validated [`ModelFile`] of its settings.
 
+use std::sync::Mutex;
+
 use gpme::runtime::numeric::{Fixed, NumericModel};
 use gpme::runtime::{JointKind, Model, ModelInfo, PointInfo};
 use gpme_models::registry::{self, Entry, Visitor};
@@ -60,6 +62,19 @@ pub fn numeric_model(model: &str) -> Result<NumericModel, ToolError> {
     file.numeric_model().map_err(|e| ToolError(format!("{origin}: {e}")))
 }
 
+/// Coordinate and point names of a model, for checking limits before a run.
+pub fn names(model: &str) -> Result<(Vec<String>, Vec<String>), ToolError> {
+    if is_file(model) {
+        let m = numeric_model(model)?;
+        return Ok((m.coordinates.clone(), m.points.iter().map(|p| p.name.clone()).collect()));
+    }
+    let info = registry::entry(model).ok_or_else(|| ToolError(unknown_model(model)))?.info;
+    Ok((
+        info.coordinates.iter().map(|c| c.to_string()).collect(),
+        info.points.iter().map(|p| p.name.to_string()).collect(),
+    ))
+}
+
 struct Compiled<J>(J);
 
 impl<J: Job> Visitor for Compiled<J> {
@@ -73,8 +88,22 @@ impl<J: Job> Visitor for Compiled<J> {
     }
 }
 
-/// A static description for a model read at run time (leaked once: the tool runs one model).
+/// A static description for a model read at run time. `Model::info` is `'static` (compiled
+/// models have theirs in the binary), so a model file's is leaked: once per distinct
+/// description, so a sweep that loads one file for every case leaks it once, not per case.
 fn leak_info(m: &NumericModel, ranges: &[Option<[f64; 2]>]) -> &'static ModelInfo {
+    static LEAKED: Mutex<Vec<(String, &'static ModelInfo)>> = Mutex::new(Vec::new());
+    let key = format!("{m:?}{ranges:?}");
+    let mut leaked = LEAKED.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, info)) = leaked.iter().find(|(k, _)| *k == key) {
+        return info;
+    }
+    let info = leak_new_info(m, ranges);
+    leaked.push((key, info));
+    info
+}
+
+fn leak_new_info(m: &NumericModel, ranges: &[Option<[f64; 2]>]) -> &'static ModelInfo {
     fn leak<T>(v: Vec<T>) -> &'static [T] {
         Box::leak(v.into_boxed_slice())
     }
@@ -128,4 +157,21 @@ fn with_sizes<J: Job>(file: ModelFile, job: J, path: &str) -> Result<J::Output, 
         (4, 3), (5, 3), (6, 3), (7, 3),
         // Timed patterns may fix every coordinate: a point in a plane, in space, or with an axis.
         (2, 2), (3, 3), (6, 5), (6, 6))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_model_files_description_is_leaked_once_per_content() {
+        let file = ModelFile::parse(include_str!("../../models/data/planar_2r.json")).unwrap();
+        let m = file.numeric_model().unwrap();
+        let a = leak_info(&m, &file.ranges());
+        assert!(std::ptr::eq(a, leak_info(&m, &file.ranges())));
+        let mut other = m.clone();
+        other.name = "another".into();
+        let b = leak_info(&other, &file.ranges());
+        assert!(!std::ptr::eq(a, b) && b.name == "another");
+    }
 }

@@ -106,12 +106,20 @@ fn check_gates_on_limits() {
 
 #[test]
 fn bench_prints_the_json_keys() {
-    let (code, out, err) = gpme(&["bench", "planar_2r", "--json"]);
+    let (code, out, err) = gpme(&["bench", "planar_2r", "--json", "--sweep-cases", "6"]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    for k in ["generated_terms_ns", "numeric_terms_ns", "ratio", "full_run_ms"] {
+    for k in [
+        "generated_terms_ns",
+        "numeric_terms_ns",
+        "ratio",
+        "full_run_ms",
+        "sweep_cases_per_s",
+        "sweep_cases_per_s_1_thread",
+    ] {
         assert!(v[k].as_f64().is_some_and(|x| x > 0.0), "{k}: {out}");
     }
+    assert_eq!((v["sweep_cases"].as_u64(), v["sweep_parameter"].as_str()), (Some(6), Some("m1")), "{out}");
 }
 
 #[test]
@@ -133,6 +141,8 @@ fn a_model_file_works_with_every_subcommand() {
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
     assert!(v["generated_terms_ns"].is_null() && v["numeric_terms_ns"].as_f64().is_some());
+    // A model file has no parameter to sweep.
+    assert!(v["sweep_cases_per_s"].is_null(), "{text}");
 }
 
 #[test]

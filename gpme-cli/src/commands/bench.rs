@@ -9,6 +9,8 @@ use gpme::runtime::{consistent_initial_state, Model, Problem, Simulation, Terms}
 use crate::model_file::{ModelFile, Setup};
 use crate::rng::Rng;
 use crate::select::{self, Job, Source};
+use crate::sweep::run::Plan;
+use crate::sweep::spec::Spec;
 use crate::ToolError;
 
 /// Medians measured by [`run`]. A model file has no generated code: its `generated_terms_ns`
@@ -19,6 +21,49 @@ pub struct BenchResult {
     pub numeric_terms_ns: f64,
     pub ratio: Option<f64>,
     pub full_run_ms: f64,
+    /// `None` for a model file (it has no parameter to sweep) or with `--sweep-cases 0`.
+    pub sweep: Option<SweepThroughput>,
+}
+
+/// Cases per second of a sweep of the model's study, on one thread and on every core.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SweepThroughput {
+    pub cases: usize,
+    pub threads: usize,
+    pub cases_per_s: f64,
+    pub cases_per_s_1_thread: f64,
+    /// The swept parameter (the first declared one, else the time law's `T`), from 0.99 to
+    /// 1.01 times its value: every case runs the study, with friction when the model has its data.
+    pub parameter: &'static str,
+}
+
+/// The median of three sweeps of `cases` cases on 1 thread and on every core, in one process.
+fn sweep_throughput(model: &str, cases: usize) -> Result<Option<SweepThroughput>, ToolError> {
+    use rayon::prelude::*;
+    let Some(entry) = gpme_models::registry::entry(model) else { return Ok(None) };
+    let (parameter, value) = match (entry.info.params.first(), entry.info.time_law) {
+        (Some(p), _) => (p.name, p.default),
+        (None, Some(law)) => ("T", law.duration()),
+        (None, None) => return Ok(None),
+    };
+    let (from, to) = if value == 0.0 { (-0.01, 0.01) } else { (0.99 * value, 1.01 * value) };
+    let spec = format!("model = \"{model}\"\n[grid]\n{parameter} = {{ from = {from}, to = {to}, steps = {cases} }}\n");
+    let spec = Spec::parse(&spec).map_err(|e| ToolError(format!("the bench's sweep: {e}")))?;
+    let plan = Plan::new(spec)?;
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let rate = |jobs: usize| -> Result<f64, ToolError> {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build().map_err(|e| ToolError(e.to_string()))?;
+        let mut runs = Vec::new();
+        for _ in 0..3 {
+            let start = Instant::now();
+            pool.install(|| (0..cases).into_par_iter().map(|id| plan.run_case(id)).collect::<Result<Vec<_>, _>>())?;
+            runs.push(cases as f64 / start.elapsed().as_secs_f64());
+        }
+        Ok(median(runs))
+    };
+    let one = rate(1)?;
+    let all = rate(threads)?;
+    Ok(Some(SweepThroughput { cases, threads, cases_per_s: all, cases_per_s_1_thread: one, parameter }))
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -81,6 +126,7 @@ impl Job for Bench {
                     numeric_terms_ns,
                     ratio: Some(numeric_terms_ns / generated),
                     full_run_ms,
+                    sweep: None,
                 }
             }
             Source::File => BenchResult {
@@ -88,14 +134,20 @@ impl Job for Bench {
                 numeric_terms_ns: terms_ns(&model, 500),
                 ratio: None,
                 full_run_ms,
+                sweep: None,
             },
         })
     }
 }
 
-/// Measures a compiled model, or a model file on the numeric path.
-pub fn run(model: &str) -> Result<BenchResult, ToolError> {
-    select::run(model, Bench)
+/// Measures a compiled model, or a model file on the numeric path; and for a compiled model a
+/// sweep of `sweep_cases` cases (none when 0).
+pub fn run(model: &str, sweep_cases: usize) -> Result<BenchResult, ToolError> {
+    let mut b = select::run(model, Bench)?;
+    if sweep_cases > 0 {
+        b.sweep = sweep_throughput(model, sweep_cases)?;
+    }
+    Ok(b)
 }
 
 /// What `gpme bench` prints.
@@ -106,10 +158,30 @@ pub fn text(model: &str, b: &BenchResult, json: bool) -> String {
             "numeric_terms_ns": b.numeric_terms_ns,
             "ratio": b.ratio,
             "full_run_ms": b.full_run_ms,
+            "sweep_cases_per_s": b.sweep.map(|s| s.cases_per_s),
+            "sweep_cases_per_s_1_thread": b.sweep.map(|s| s.cases_per_s_1_thread),
+            "sweep_threads": b.sweep.map(|s| s.threads),
+            "sweep_cases": b.sweep.map(|s| s.cases),
+            "sweep_parameter": b.sweep.map(|s| s.parameter),
         })
         .to_string()
             + "\n";
     }
+    let sweep = b.sweep.map_or(String::new(), |s| {
+        format!(
+            "{model}: a sweep of {} cases over {}: {:.1} cases/s on 1 thread, {:.1} on {} ({:.2}x) (medians of 3)\n",
+            s.cases,
+            s.parameter,
+            s.cases_per_s_1_thread,
+            s.cases_per_s,
+            s.threads,
+            s.cases_per_s / s.cases_per_s_1_thread
+        )
+    });
+    sweep_free(model, b) + &sweep
+}
+
+fn sweep_free(model: &str, b: &BenchResult) -> String {
     match (b.generated_terms_ns, b.ratio) {
         (Some(g), Some(r)) => format!(
             "{model}: M, h, g, A, b in {g:.1} ns generated, {:.1} ns numeric ({r:.1}x); full run {:.2} ms (medians)\n",

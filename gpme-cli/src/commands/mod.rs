@@ -1,5 +1,5 @@
 //! One module per `gpme` command; `simulate` also serves `check`, and `fastest`
-//! runs `check`'s run and judgement at each trial duration.
+//! runs `check`'s run and judgement at each trial duration; `sweep` runs it for every case of a grid.
 
 pub mod bench;
 pub mod equations;
@@ -8,3 +8,4 @@ pub mod fastest;
 pub mod list;
 pub mod patterns;
 pub mod simulate;
+pub mod sweep;

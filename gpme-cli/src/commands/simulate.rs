@@ -46,6 +46,8 @@ pub struct Options {
     pub progress: bool,
     /// Run LuGre with each joint's mu_s and mu_k exchanged (`--lugre-mu swapped`).
     pub swap_mu: bool,
+    /// Compute the linearised modes along the path (a sweep, which keeps no figure, skips them).
+    pub modes: bool,
 }
 
 impl Options {
@@ -64,6 +66,7 @@ impl Options {
             limits: None,
             progress: false,
             swap_mu: false,
+            modes: true,
         }
     }
 }
@@ -130,7 +133,7 @@ fn param_list(info: &ModelInfo, law: Option<TimeLaw>) -> String {
 
 /// `--time-law`, then every `--param` (a time law's numbers go to the law, the rest to the
 /// model; a model file has only its law's), then the law is checked as a whole.
-fn set_params<const N: usize, const M: usize, Mo: Model<N, M>>(
+pub(crate) fn set_params<const N: usize, const M: usize, Mo: Model<N, M>>(
     model: &mut Mo,
     opts: &Options,
     source: Source,
@@ -219,26 +222,7 @@ fn run_study<const N: usize, const M: usize, Mo: Model<N, M>>(
     let initial = consistent_initial_state(model, 0.0, setup.initial.q, setup.initial.qd)
         .map_err(|e| ToolError(format!("initial conditions: {e}")))?;
     let initial = gpme::runtime::State { z: setup.initial.z, ..initial };
-    let vib: Vec<usize> = if opts.vibration.is_empty() {
-        let c = info.coordinates.iter().position(|c| *c == "psi3").unwrap_or(N - 1);
-        vec![c]
-    } else {
-        opts.vibration
-            .iter()
-            .map(|name| {
-                info.coordinates.iter().position(|c| c == name).ok_or_else(|| {
-                    ToolError(format!(
-                        "--vibration: `{name}` is not a coordinate of {}{}",
-                        info.name,
-                        did_you_mean(name, info.coordinates.iter().copied())
-                    ))
-                })
-            })
-            .collect::<Result<Vec<usize>, _>>()?
-    };
-    if let Some(k) = (1..vib.len()).find(|&k| vib[..k].contains(&vib[k])) {
-        return fail(format!("--vibration {} is given twice: name each coordinate once", opts.vibration[k]));
-    }
+    let vib = vibration_coordinates(info, &opts.vibration)?;
     let ramp_end = setup
         .drives
         .iter()
@@ -287,8 +271,12 @@ fn run_study<const N: usize, const M: usize, Mo: Model<N, M>>(
             .filter_map(|&j| vibration(&trajectory, j, vibration_from, opts.vibration_min_frequency))
             .collect();
         let (from, min_f) = (vibration_from, opts.vibration_min_frequency);
-        let modes =
-            crate::modes::along_path(model, &setup.drives, problem.friction.as_ref(), &trajectory, &vib, from, min_f);
+        let friction = problem.friction.as_ref();
+        let modes = if opts.modes {
+            crate::modes::along_path(model, &setup.drives, friction, &trajectory, &vib, from, min_f)
+        } else {
+            None
+        };
         let mut violations = travel_violations(info, &trajectory, opts.limits.as_ref());
         violations.extend(opts.limits.as_ref().map(|l| l.check(&trajectory)).unwrap_or_default());
         cases.push(CaseResult {
@@ -359,6 +347,30 @@ impl Job for StudyJob<'_> {
         let setup = file.setup::<N>().map_err(|e| ToolError(format!("{}: {e}", model.info().name)))?;
         run_study(&model, setup, self.0)
     }
+}
+
+/// The coordinates whose vibration is analysed: those named (each once), else psi3, else the
+/// last coordinate.
+pub fn vibration_coordinates(info: &ModelInfo, names: &[String]) -> Result<Vec<usize>, ToolError> {
+    if names.is_empty() {
+        return Ok(vec![info.coordinates.iter().position(|c| *c == "psi3").unwrap_or(info.coordinates.len() - 1)]);
+    }
+    let vib = names
+        .iter()
+        .map(|name| {
+            info.coordinates.iter().position(|c| c == name).ok_or_else(|| {
+                ToolError(format!(
+                    "--vibration: `{name}` is not a coordinate of {}{}",
+                    info.name,
+                    did_you_mean(name, info.coordinates.iter().copied())
+                ))
+            })
+        })
+        .collect::<Result<Vec<usize>, _>>()?;
+    if let Some(k) = (1..vib.len()).find(|&k| vib[..k].contains(&vib[k])) {
+        return fail(format!("--vibration {} is given twice: name each coordinate once", names[k]));
+    }
+    Ok(vib)
 }
 
 /// Each joint that leaves the travel its model declares, unless the limits file sets the
