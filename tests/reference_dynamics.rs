@@ -251,9 +251,11 @@ fn step_target_with_friction_ends_in_a_friction_error_not_nan() {
     assert!((stage_t - 11.65e-3).abs() < 1e-9 && (t - 11.60e-3).abs() < 1e-9, "t = {t}, stage_t = {stage_t}");
     assert_eq!(iterations, setup.settings.friction_max_iterations);
     eprintln!("step target: t = {t}, stage_t = {stage_t}, change {change:.3e}, grew {grew}");
-    // Observed divergence: the normal forces change by 240 % per iteration at the cap, and more
-    // than 10 iterations before.
-    assert!(change > 1.0 && change.is_finite() && grew, "change {change}, grew {grew}");
+    // Observed divergence: the normal forces change by over 100 % per iteration at the cap (268 %
+    // in the last measured run; whether that is more than 10 iterations before depends on where
+    // the bouncing iterates are), which the message calls divergence.
+    assert!(change > 1.0 && change.is_finite(), "change {change}, grew {grew}");
+    assert!(err.to_string().contains("the iteration diverged or oscillated"), "{err}");
     // `last` is the state at `t`, and the recorder's last sample is that state.
     assert_eq!(last.t, t);
     assert!(last.q.iter().chain(&last.qd).chain(&last.z).all(|x| x.is_finite()));

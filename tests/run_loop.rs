@@ -173,3 +173,31 @@ fn a_singular_multiplier_solve_stops_the_run_instead_of_recording_nan() {
     }
     assert!(rec.samples.is_empty(), "a sample was recorded: lambda {:?}", rec.samples[0].lambda);
 }
+
+/// A recorder that reads no samples is handed none, and the run it sees is the same run: the
+/// samples' extra work (multipliers, powers, energies) feeds nothing back.
+#[test]
+fn a_recorder_that_wants_no_samples_gets_none_and_the_same_run() {
+    struct Counting(usize, bool);
+    impl gpme::runtime::Recorder<4, 2> for Counting {
+        fn record(&mut self, _: &dyn Model<4, 2>, _: &gpme::runtime::Sample<4, 2>) {
+            self.0 += 1;
+        }
+        fn wants_samples(&self) -> bool {
+            self.1
+        }
+    }
+    let setup = paper_setup().unwrap();
+    let model = paper_4link::Model::default();
+    let problem = Problem { model: &model, drives: setup.drives, friction: Some(setup.lugre), extra: () };
+    let settings = Settings { t_end: 0.01, ..setup.settings };
+    let run = |wants: bool| {
+        let mut rec = Counting(0, wants);
+        let end = Simulation::<4, 2>::new(settings).run(&problem, setup.initial, &mut rec).unwrap();
+        (end, rec.0)
+    };
+    let (with, recorded) = run(true);
+    let (without, none) = run(false);
+    assert_eq!((recorded, none), (101, 0));
+    assert_eq!(with, without);
+}

@@ -100,7 +100,38 @@ fn paper_run(c: &mut Criterion) {
     g.finish();
 }
 
+/// One right-hand side of eq. (12) (`Simulation::evaluate`) on the states of the paper's run (its
+/// first 2 000 steps with friction, in order, so the friction loop starts warm as at a step's
+/// first stage), without and with friction: what `gpme bench` reports as `stage_ns` and
+/// `stage_friction_ns`.
+fn stage(c: &mut Criterion) {
+    use gpme::runtime::{Problem, Settings, Simulation, State, VecRecorder};
+    use gpme_cli::study::paper_setup;
+    let setup = paper_setup().unwrap();
+    let model = gpme_models::paper_4link::Model::default();
+    let settings = Settings { t_end: 0.2, ..setup.settings };
+    let with = Problem { model: &model, drives: setup.drives, friction: Some(setup.lugre), extra: () };
+    let mut rec = VecRecorder::default();
+    Simulation::<4, 2>::new(settings).run(&with, setup.initial, &mut rec).unwrap();
+    let states: Vec<State<4>> = rec.samples.iter().map(|x| State { t: x.t, q: x.q, qd: x.qd, z: x.z }).collect();
+    let mut g = c.benchmark_group("stage/paper_4link");
+    for (name, friction) in [("no_friction", None), ("friction", Some(setup.lugre))] {
+        let p = Problem { friction, ..with };
+        g.bench_function(name, |b| {
+            let mut sim = Simulation::<4, 2>::new(settings);
+            let mut k = 0;
+            b.iter(|| {
+                let x = &states[k % states.len()];
+                k += 1;
+                black_box(sim.evaluate(&p, black_box(x)).unwrap())
+            })
+        });
+    }
+    g.finish();
+}
+
 fn all(c: &mut Criterion) {
+    stage(c);
     terms(c, "paper_4link", &gpme_models::paper_4link::Model::default(), 0.0);
     terms(c, "puma560", &gpme_models::puma560::Model::default(), 0.0);
     terms(c, "paper_4link_timed", &gpme_models::paper_4link_timed::Model::default(), 0.37);

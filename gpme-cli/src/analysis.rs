@@ -217,6 +217,48 @@ fn high_pass(x: &[f64], m: usize) -> Vec<f64> {
     let n = x.len();
     let mf = m as f64;
     let norm = (2.0 * mf - 1.0) * (2.0 * mf + 1.0) * (2.0 * mf + 3.0);
+    // The smoothing weights are `alpha - beta k^2`, so the smoothed value is
+    // `alpha S0 - beta S2` with `S0 = sum x_(i+k)` and `S2 = sum k^2 x_(i+k)` over the window:
+    // both slide by one sample in O(1) (with `S1 = sum k x_(i+k)`), O(n) in all instead of
+    // O(n m). Round-off in S0 and S1 feeds S2 at every slide, so its error grows with the
+    // square of the slides: the sums are recomputed every REFRESH samples, which bounds it to
+    // about 1e-12 of the signal (tested) at a cost of O(n m / REFRESH).
+    const REFRESH: usize = 32;
+    let (alpha, beta) = (3.0 * (3.0 * mf * mf + 3.0 * mf - 1.0) / norm, 15.0 / norm);
+    let sums = |i: usize| {
+        let (mut s0, mut s1, mut s2) = (0.0, 0.0, 0.0);
+        for (k, v) in x[i - m..=i + m].iter().enumerate() {
+            let k = k as f64 - mf;
+            (s0, s1, s2) = (s0 + v, s1 + k * v, s2 + k * k * v);
+        }
+        (s0, s1, s2)
+    };
+    let mut out = vec![0.0; n];
+    if n < 2 * m + 1 {
+        return out;
+    }
+    let (mut s0, mut s1, mut s2) = sums(m);
+    for i in m..n - m {
+        if (i - m).is_multiple_of(REFRESH) {
+            (s0, s1, s2) = sums(i);
+        } else {
+            // From the window at i - 1 to the one at i: x_(i-1-m) leaves, x_(i+m) enters.
+            let (out_, in_) = (x[i - 1 - m], x[i + m]);
+            let s0n = s0 - out_ + in_;
+            let s1n = s1 + mf * out_ + (mf + 1.0) * in_ - s0n;
+            s2 = s2 - mf * mf * out_ + (mf + 1.0) * (mf + 1.0) * in_ - 2.0 * (s1 + mf * out_ + (mf + 1.0) * in_) + s0n;
+            (s0, s1) = (s0n, s1n);
+        }
+        out[i] = x[i] - (alpha * s0 - beta * s2);
+    }
+    out
+}
+
+#[cfg(test)]
+fn high_pass_direct(x: &[f64], m: usize) -> Vec<f64> {
+    let n = x.len();
+    let mf = m as f64;
+    let norm = (2.0 * mf - 1.0) * (2.0 * mf + 1.0) * (2.0 * mf + 3.0);
     let c: Vec<f64> =
         (0..=m).map(|k| (3.0 * (3.0 * mf * mf + 3.0 * mf - 1.0) - 15.0 * (k * k) as f64) / norm).collect();
     (0..n)
@@ -280,6 +322,28 @@ pub fn vibration(tr: &Trajectory, j: usize, from: f64, min_frequency: f64) -> Op
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_sliding_high_pass_equals_the_direct_sum() {
+        // A slow trend (kept out) plus a fast oscillation (kept), 5 000 samples, a 250-sample
+        // half window: as the paper's psi3 after the ramp.
+        let x: Vec<f64> = (0..5000)
+            .map(|i| {
+                let t = i as f64 * 1e-4;
+                1.2 + 3.0 * t - 2.0 * t * t + 4e-4 * (2.0 * std::f64::consts::PI * 80.0 * t).sin()
+            })
+            .collect();
+        for m in [2, 17, 250] {
+            let (a, b) = (high_pass(&x, m), high_pass_direct(&x, m));
+            let worst = a.iter().zip(&b).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max);
+            assert!(worst < 1e-11, "m = {m}: {worst:e}");
+            // The window of 250 samples is four periods: the oscillation stays, the trend goes.
+            if m == 250 {
+                let kept = b[250..4750].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                assert!((kept - 4e-4).abs() < 4e-5, "{kept:e}");
+            }
+        }
+    }
 
     #[test]
     fn damped_sine_is_measured() {

@@ -114,12 +114,15 @@ fn bench_prints_the_json_keys() {
         "numeric_terms_ns",
         "ratio",
         "full_run_ms",
+        "stage_ns",
         "sweep_cases_per_s",
         "sweep_cases_per_s_1_thread",
     ] {
         assert!(v[k].as_f64().is_some_and(|x| x > 0.0), "{k}: {out}");
     }
     assert_eq!((v["sweep_cases"].as_u64(), v["sweep_parameter"].as_str()), (Some(6), Some("m1")), "{out}");
+    // planar_2r has no friction data: no friction stage, no iterations.
+    assert!(v["stage_friction_ns"].is_null() && v["friction_iterations_per_stage"] == 0.0, "{out}");
 }
 
 #[test]

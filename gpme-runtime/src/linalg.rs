@@ -14,23 +14,34 @@ pub struct Singular {
 pub struct Lu<const N: usize> {
     lu: [[f64; N]; N],
     perm: [usize; N],
+    /// `1 / U[k][k]`: a solve multiplies by it, since a division per row in the chain of back
+    /// substitution is the slowest part of a small solve, and the friction loop solves often.
+    inv_pivot: [f64; N],
 }
 
 /// Pivots below this fraction of the largest entry count as zero.
 pub const PIVOT_TOLERANCE: f64 = 1e-12;
 
 impl<const N: usize> Lu<N> {
-    /// Factorises the leading `n`-by-`n` block of `a` (`n <= N`).
+    /// Factorises the leading `n`-by-`n` block of `a` (`n <= N`). Inlined, so that with `n = N`
+    /// known ([`Lu::new`]) the loops have constant bounds and unroll.
+    #[inline(always)]
     pub fn new_partial(a: &[[f64; N]; N], n: usize) -> Result<Lu<N>, Singular> {
         let mut lu = *a;
+        let mut inv_pivot = [0.0; N];
         let mut perm = [0usize; N];
         for (i, p) in perm.iter_mut().enumerate() {
             *p = i;
         }
         if n == 0 {
-            return Ok(Lu { lu, perm });
+            return Ok(Lu { lu, perm, inv_pivot });
         }
-        let scale = (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).fold(0.0f64, |m, (i, j)| m.max(a[i][j].abs()));
+        let mut scale = 0.0f64;
+        for row in &a[..n] {
+            for x in &row[..n] {
+                scale = scale.max(x.abs());
+            }
+        }
         // NaN entries make `scale` NaN, which fails this test too.
         if scale.is_nan() || scale <= 0.0 || !scale.is_finite() {
             return Err(Singular { column: 0 });
@@ -48,6 +59,7 @@ impl<const N: usize> Lu<N> {
             lu.swap(k, piv);
             perm.swap(k, piv);
             let inv = 1.0 / lu[k][k];
+            inv_pivot[k] = inv;
             for i in k + 1..n {
                 let f = lu[i][k] * inv;
                 lu[i][k] = f;
@@ -56,7 +68,7 @@ impl<const N: usize> Lu<N> {
                 }
             }
         }
-        Ok(Lu { lu, perm })
+        Ok(Lu { lu, perm, inv_pivot })
     }
 
     pub fn new(a: &[[f64; N]; N]) -> Result<Lu<N>, Singular> {
@@ -64,6 +76,7 @@ impl<const N: usize> Lu<N> {
     }
 
     /// Solves `A x = b` for the leading `n` entries, in place.
+    #[inline(always)]
     pub fn solve_partial(&self, b: &mut [f64; N], n: usize) {
         let mut x = [0.0; N];
         for i in 0..n {
@@ -78,7 +91,7 @@ impl<const N: usize> Lu<N> {
             for j in i + 1..n {
                 s -= self.lu[i][j] * x[j];
             }
-            x[i] = s / self.lu[i][i];
+            x[i] = s * self.inv_pivot[i];
         }
         b[..n].copy_from_slice(&x[..n]);
     }

@@ -124,11 +124,23 @@ pub struct PointMotion {
 /// Receives every sample of a run.
 pub trait Recorder<const N: usize, const M: usize> {
     fn record(&mut self, model: &dyn Model<N, M>, sample: &Sample<N, M>);
+
+    /// Whether [`Recorder::record`] reads its samples. A recorder that does not is handed none,
+    /// so the run skips what only samples need (multipliers, powers, residuals, energies: about
+    /// 15 % of a frictionless step of the paper's model), and with it the check that `A A'` is
+    /// invertible, which only the multipliers need.
+    fn wants_samples(&self) -> bool {
+        true
+    }
 }
 
 /// Records nothing (the run's statistics are still in the `Simulation`).
 impl<const N: usize, const M: usize> Recorder<N, M> for () {
     fn record(&mut self, _: &dyn Model<N, M>, _: &Sample<N, M>) {}
+
+    fn wants_samples(&self) -> bool {
+        false
+    }
 }
 
 /// Keeps every sample and the motion of every declared point.

@@ -4,7 +4,7 @@
 use std::time::Instant;
 
 use gpme::runtime::numeric::Fixed;
-use gpme::runtime::{consistent_initial_state, Model, Problem, Simulation, Terms};
+use gpme::runtime::{consistent_initial_state, Model, Problem, Settings, Simulation, State, Terms, VecRecorder};
 
 use crate::model_file::{ModelFile, Setup};
 use crate::rng::Rng;
@@ -21,6 +21,12 @@ pub struct BenchResult {
     pub numeric_terms_ns: f64,
     pub ratio: Option<f64>,
     pub full_run_ms: f64,
+    /// The friction loop's mean iterations per stage in that run (0 without friction data).
+    pub friction_iterations_per_stage: f64,
+    /// One right-hand side of eq. (12) (`Simulation::evaluate`) on the states of the model's
+    /// run, without and with friction (`None` without friction data).
+    pub stage_ns: f64,
+    pub stage_friction_ns: Option<f64>,
     /// `None` for a model file (it has no parameter to sweep) or with `--sweep-cases 0`.
     pub sweep: Option<SweepThroughput>,
 }
@@ -88,19 +94,57 @@ fn terms_ns<const N: usize, const M: usize>(model: &impl Model<N, M>, batch: usi
     median(times)
 }
 
-fn full_run_ms<const N: usize, const M: usize>(model: &impl Model<N, M>, setup: &Setup<N>) -> Result<f64, ToolError> {
+/// The full run's median in ms, and its friction loop's mean iterations per stage.
+fn full_run_ms<const N: usize, const M: usize>(
+    model: &impl Model<N, M>,
+    setup: &Setup<N>,
+) -> Result<(f64, f64), ToolError> {
     let initial = consistent_initial_state(model, 0.0, setup.initial.q, setup.initial.qd)
         .map_err(|e| ToolError(e.to_string()))?;
     let problem = Problem { model, drives: setup.drives, friction: setup.lugre, extra: () };
     let mut runs = Vec::new();
+    let mut iterations = 0.0;
     for _ in 0..5 {
         let start = Instant::now();
-        Simulation::<N, M>::new(setup.settings)
-            .run(&problem, initial, &mut ())
-            .map_err(|e| ToolError(format!("the full run failed: {e}")))?;
+        let mut sim = Simulation::<N, M>::new(setup.settings);
+        sim.run(&problem, initial, &mut ()).map_err(|e| ToolError(format!("the full run failed: {e}")))?;
         runs.push(start.elapsed().as_secs_f64() * 1e3);
+        iterations = sim.friction_iterations as f64 / sim.stages.max(1) as f64;
     }
-    Ok(median(runs))
+    Ok((median(runs), iterations))
+}
+
+/// Median ns of one right-hand side over the recorded states of the model's run (its first
+/// 2 000 steps, in order, so the friction loop starts warm from the step before as it does at a
+/// step's first stage), without and with friction.
+fn stage_ns<const N: usize, const M: usize>(
+    model: &impl Model<N, M>,
+    setup: &Setup<N>,
+) -> Result<(f64, Option<f64>), ToolError> {
+    let initial = consistent_initial_state(model, 0.0, setup.initial.q, setup.initial.qd)
+        .map_err(|e| ToolError(e.to_string()))?;
+    let settings = Settings { t_end: setup.settings.t_end.min(2_000.0 * setup.settings.h), ..setup.settings };
+    let problem = Problem { model, drives: setup.drives, friction: setup.lugre, extra: () };
+    let mut rec = VecRecorder::default();
+    Simulation::<N, M>::new(settings)
+        .run(&problem, initial, &mut rec)
+        .map_err(|e| ToolError(format!("the run for the stage benchmark failed: {e}")))?;
+    let states: Vec<State<N>> = rec.samples.iter().map(|x| State { t: x.t, q: x.q, qd: x.qd, z: x.z }).collect();
+    let time = |friction: bool| -> Result<f64, ToolError> {
+        let p = Problem { friction: if friction { setup.lugre } else { None }, ..problem };
+        let mut runs = Vec::new();
+        for _ in 0..7 {
+            let mut sim = Simulation::<N, M>::new(settings);
+            let start = Instant::now();
+            for x in &states {
+                let e = sim.evaluate(&p, std::hint::black_box(x)).map_err(|e| ToolError(e.to_string()))?;
+                std::hint::black_box(&e);
+            }
+            runs.push(start.elapsed().as_secs_f64() * 1e9 / states.len() as f64);
+        }
+        Ok(median(runs))
+    };
+    Ok((time(false)?, setup.lugre.is_some().then(|| time(true)).transpose()?))
 }
 
 struct Bench;
@@ -114,7 +158,8 @@ impl Job for Bench {
         source: Source,
     ) -> Result<BenchResult, ToolError> {
         let setup = file.setup::<N>().map_err(|e| ToolError(e.to_string()))?;
-        let full_run_ms = full_run_ms(&model, &setup)?;
+        let (full_run_ms, friction_iterations_per_stage) = full_run_ms(&model, &setup)?;
+        let (stage_ns, stage_friction_ns) = stage_ns(&model, &setup)?;
         Ok(match source {
             Source::Compiled(entry) => {
                 let numeric = file.numeric_model().map_err(|e| ToolError(e.to_string()))?;
@@ -126,6 +171,9 @@ impl Job for Bench {
                     numeric_terms_ns,
                     ratio: Some(numeric_terms_ns / generated),
                     full_run_ms,
+                    friction_iterations_per_stage,
+                    stage_ns,
+                    stage_friction_ns,
                     sweep: None,
                 }
             }
@@ -134,6 +182,9 @@ impl Job for Bench {
                 numeric_terms_ns: terms_ns(&model, 500),
                 ratio: None,
                 full_run_ms,
+                friction_iterations_per_stage,
+                stage_ns,
+                stage_friction_ns,
                 sweep: None,
             },
         })
@@ -158,6 +209,9 @@ pub fn text(model: &str, b: &BenchResult, json: bool) -> String {
             "numeric_terms_ns": b.numeric_terms_ns,
             "ratio": b.ratio,
             "full_run_ms": b.full_run_ms,
+            "friction_iterations_per_stage": b.friction_iterations_per_stage,
+            "stage_ns": b.stage_ns,
+            "stage_friction_ns": b.stage_friction_ns,
             "sweep_cases_per_s": b.sweep.map(|s| s.cases_per_s),
             "sweep_cases_per_s_1_thread": b.sweep.map(|s| s.cases_per_s_1_thread),
             "sweep_threads": b.sweep.map(|s| s.threads),
@@ -178,7 +232,18 @@ pub fn text(model: &str, b: &BenchResult, json: bool) -> String {
             s.cases_per_s / s.cases_per_s_1_thread
         )
     });
-    sweep_free(model, b) + &sweep
+    let stage = match b.stage_friction_ns {
+        Some(f) => {
+            let i = b.friction_iterations_per_stage;
+            format!(
+                "{model}: one right-hand side {:.1} ns without friction, {f:.1} ns with it (medians); \
+                 {i:.2} friction iterations per stage in the full run\n",
+                b.stage_ns
+            )
+        }
+        None => format!("{model}: one right-hand side {:.1} ns (median)\n", b.stage_ns),
+    };
+    sweep_free(model, b) + &stage + &sweep
 }
 
 fn sweep_free(model: &str, b: &BenchResult) -> String {

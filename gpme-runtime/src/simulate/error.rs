@@ -30,8 +30,9 @@ pub enum SimError<const N: usize> {
     /// The friction loop reached its iteration cap. `change` is the relative change of the
     /// normal forces at the last iteration; `grew` says whether it was larger than
     /// [`FRICTION_TREND_WINDOW`] iterations earlier (at the first iteration, when there were
-    /// fewer): observed divergence or oscillation, or else a loop still converging, too slowly
-    /// for the cap.
+    /// fewer). The message calls the loop diverged or oscillating when it grew or when `change`
+    /// is at least 1 (the normal forces still moving by their own size per iteration, whatever
+    /// their trend), and else still converging, too slowly for the cap.
     FrictionNotConverged { t: f64, stage_t: f64, iterations: usize, change: f64, grew: bool, last: State<N> },
     /// Newton on the dependent coordinates did not reach the tolerance (initial conditions or
     /// projection): `residual` is the last max |Phi|.
@@ -89,12 +90,13 @@ impl<const N: usize> core::fmt::Display for SimError<N> {
             }
             SimError::FrictionNotConverged { t, stage_t, iterations, change, grew, .. } => {
                 at(f, *t, *stage_t)?;
+                let diverging = *grew || *change >= 1.0;
                 write!(
                     f,
                     "the friction loop stopped at its cap of {iterations} iterations with relative change {change:.3e} in the normal forces, which {} over the last {} iterations ({})",
                     if *grew { "grew" } else { "did not grow" },
                     FRICTION_TREND_WINDOW.min(iterations.saturating_sub(1)),
-                    if *grew { "the iteration diverged or oscillated" } else { "converging too slowly for the cap" }
+                    if diverging { "the iteration diverged or oscillated" } else { "converging too slowly for the cap" }
                 )
             }
             SimError::ConstraintsNotSatisfied { t, stage_t, residual, .. } => {

@@ -73,6 +73,8 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         }
         self.warm_normal_force = normal;
         self.max_friction_iterations = self.max_friction_iterations.max(iterations);
+        self.stages += 1;
+        self.friction_iterations += iterations;
         Ok(RightHandSide {
             terms,
             qdd,

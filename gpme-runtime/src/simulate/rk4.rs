@@ -17,13 +17,28 @@ pub struct Simulation<const N: usize, const M: usize> {
     pub settings: Settings,
     /// The last right-hand side's normal forces: the next one starts its friction loop there.
     pub(super) warm_normal_force: [f64; N],
+    /// The normal forces of the last full step's four stages and its length: a stage half a
+    /// step from the one before starts its friction loop from that one's normal forces plus the
+    /// change the last step saw over the same half step (see [`Simulation::advance`]).
+    last_step_normal_force: Option<([[f64; N]; 4], f64)>,
     pub max_friction_iterations: usize,
+    /// Right-hand sides evaluated, and the friction loop's iterations over all of them.
+    pub stages: usize,
+    pub friction_iterations: usize,
     pub steps: usize,
 }
 
 impl<const N: usize, const M: usize> Simulation<N, M> {
     pub fn new(settings: Settings) -> Self {
-        Simulation { settings, warm_normal_force: [0.0; N], max_friction_iterations: 0, steps: 0 }
+        Simulation {
+            settings,
+            warm_normal_force: [0.0; N],
+            last_step_normal_force: None,
+            max_friction_iterations: 0,
+            stages: 0,
+            friction_iterations: 0,
+            steps: 0,
+        }
     }
 
     /// One RK4 step of `settings.h` from `s`; returns the new state and the evaluation at `s`
@@ -70,7 +85,21 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             return Ok(next);
         }
         let in_step = |e: SimError<N>| e.in_step_from(s);
+        // Stages 2 and 4 lie half a step past the stage before them; their normal forces differ
+        // from its by about what they did in the last step (when it had this length), which
+        // takes the friction loop about one iteration less than starting at the stage before.
+        let last = self.last_step_normal_force.filter(|(_, last_h)| *last_h == h).map(|(f, _)| f);
+        let ahead = |now: &[f64; N], from: usize, to: usize| -> [f64; N] {
+            let mut w = *now;
+            if let Some(f) = &last {
+                for j in 0..N {
+                    w[j] += f[to][j] - f[from][j];
+                }
+            }
+            w
+        };
         let s2 = stage(k1, &s.qd, h / 2.0);
+        self.warm_normal_force = ahead(&k1.normal_force, 0, 1);
         let k2 = self.evaluate(p, &s2).map_err(in_step)?;
         let s3 = stage(&k2, &s2.qd, h / 2.0);
         let k3 = self.evaluate(p, &s3).map_err(in_step)?;
@@ -79,7 +108,9 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         if jump_at(p.model, s4.t, h) {
             s4.t -= 2.0 * jump_tolerance(s4.t, h);
         }
+        self.warm_normal_force = ahead(&k3.normal_force, 2, 3);
         let k4 = self.evaluate(p, &s4).map_err(in_step)?;
+        self.last_step_normal_force = Some(([k1.normal_force, k2.normal_force, k3.normal_force, k4.normal_force], h));
         s4.t = s.t + h;
         let mut next = *s;
         next.t = s.t + h;
@@ -125,7 +156,9 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             // The sample at `s` is recorded as soon as its right-hand side is known, so that a
             // failure later in the step leaves the recorder ending at `s`, the error's `last`.
             let eval = self.evaluate(p, &after_jump(p.model, &s, h))?;
-            recorder.record(p.model, &sample(p.model, &s, &eval)?);
+            if recorder.wants_samples() {
+                recorder.record(p.model, &sample(p.model, &s, &eval)?);
+            }
             let length = if k < full { h } else { last_step.unwrap_or(h) };
             s = self.advance(p, &s, &eval, length)?;
             self.steps += 1;
@@ -133,7 +166,9 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             s.t = if k + 1 == n { t_end } else { t0 + (k + 1) as f64 * h };
         }
         let eval = self.evaluate(p, &s)?;
-        recorder.record(p.model, &sample(p.model, &s, &eval)?);
+        if recorder.wants_samples() {
+            recorder.record(p.model, &sample(p.model, &s, &eval)?);
+        }
         Ok(s)
     }
 }
