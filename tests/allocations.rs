@@ -1,4 +1,5 @@
-//! The step loop allocates nothing: a counting global allocator around a whole friction run.
+//! The step loop, a controller tick and a tick of every tracking law allocate nothing: a
+//! counting global allocator around them.
 // A global allocator can only be written with `unsafe`; it only forwards to `System`.
 #![allow(unsafe_code)]
 
@@ -62,4 +63,36 @@ fn no_allocation_in_a_controller_tick() {
         std::hint::black_box((&terms, &w));
     }
     assert_eq!(allocations() - before, 0);
+}
+
+/// A tick of every tracking law (`gpme::runtime::control`) allocates nothing: the reference's
+/// samples are built before, the tick only reads them.
+#[test]
+fn no_allocation_in_a_tick_of_any_tracking_law() {
+    use gpme::runtime::control::{
+        ComputedTorque, Controller, FeedForwardPd, Gains, OpenLoop, ReferencePoint, Sampled, SlotineLi,
+    };
+    let model = gpme_models::puma560::Model::default();
+    let samples: Vec<ReferencePoint<6>> = (0..1001)
+        .map(|k| {
+            let t = k as f64 * 1e-3;
+            ReferencePoint { t, q: [0.3 * t; 6], qd: [0.3; 6], qdd: [0.0; 6], tau: [1.0; 6] }
+        })
+        .collect();
+    let reference = Sampled::new(&samples).unwrap();
+    let gains = Gains::<6>::uniform(5.0, 1.0);
+    let laws: [&dyn Controller<6>; 4] = [
+        &OpenLoop { reference },
+        &FeedForwardPd::new(reference, &gains, &model),
+        &ComputedTorque::new(&model, reference, &gains),
+        &SlotineLi::new(&model, reference, &gains).unwrap(),
+    ];
+    for law in laws {
+        let before = allocations();
+        for k in 0..1000 {
+            let t = k as f64 * 1e-3 + 3e-4;
+            std::hint::black_box(law.torque(t, &[0.3 * t + 1e-3; 6], &[0.29; 6]));
+        }
+        assert_eq!(allocations() - before, 0);
+    }
 }

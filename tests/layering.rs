@@ -119,6 +119,7 @@ fn upward_uses(src: &Path, layers: &[&[&str]]) -> Vec<String> {
 fn runtime_modules_use_only_modules_further_down() {
     // The table in gpme-runtime/src/lib.rs, top first.
     let layers: &[&[&str]] = &[
+        &["control"],
         &["eval"],
         &["numeric"],
         &["simulate"],

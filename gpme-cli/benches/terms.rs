@@ -130,7 +130,54 @@ fn stage(c: &mut Criterion) {
     g.finish();
 }
 
+/// One tick of every tracking law on the generated model, and computed torque on the numeric
+/// path (`gpme track`'s laws; a straight-line reference sampled every 1 ms).
+fn ticks<const N: usize, const M: usize>(
+    c: &mut Criterion,
+    name: &str,
+    model: &impl Model<N, M>,
+    info: &'static gpme::runtime::ModelInfo,
+) {
+    use gpme::runtime::control::{
+        ComputedTorque, Controller, FeedForwardPd, Gains, OpenLoop, ReferencePoint, Sampled, SlotineLi,
+    };
+    let numeric = gpme::runtime::numeric::Fixed::<N, M>::new(numeric_model(name).unwrap(), info).unwrap();
+    let samples: Vec<ReferencePoint<N>> = (0..1001)
+        .map(|k| {
+            let t = k as f64 * 1e-3;
+            ReferencePoint { t, q: [0.3 * t; N], qd: [0.3; N], qdd: [0.0; N], tau: [1.0; N] }
+        })
+        .collect();
+    let reference = Sampled::new(&samples).unwrap();
+    let gains = Gains::<N>::uniform(5.0, 1.0);
+    let ff = FeedForwardPd::new(reference, &gains, model);
+    let ct = ComputedTorque::new(model, reference, &gains);
+    let sl = SlotineLi::new(model, reference, &gains).unwrap();
+    let ct_numeric = ComputedTorque::new(&numeric, reference, &gains);
+    let laws: [(&str, &dyn Controller<N>); 5] = [
+        ("open_loop", &OpenLoop { reference }),
+        ("ff_pd", &ff),
+        ("computed_torque", &ct),
+        ("slotine_li", &sl),
+        ("computed_torque_numeric", &ct_numeric),
+    ];
+    let mut g = c.benchmark_group(format!("tick/{name}"));
+    for (law, controller) in laws {
+        g.bench_function(law, |b| {
+            let mut k = 0;
+            b.iter(|| {
+                let t = (k % 1000) as f64 * 1e-3 + 3e-4;
+                k += 1;
+                black_box(controller.torque(black_box(t), &[0.3 * t + 1e-3; N], &[0.29; N]))
+            })
+        });
+    }
+    g.finish();
+}
+
 fn all(c: &mut Criterion) {
+    ticks(c, "paper_4link", &gpme_models::paper_4link::Model::default(), &gpme_models::paper_4link::INFO);
+    ticks(c, "puma560_circle", &gpme_models::puma560_circle::Model::default(), &gpme_models::puma560_circle::INFO);
     stage(c);
     terms(c, "paper_4link", &gpme_models::paper_4link::Model::default(), 0.0);
     terms(c, "puma560", &gpme_models::puma560::Model::default(), 0.0);

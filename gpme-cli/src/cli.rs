@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use gpme::runtime::Stabilization;
 
-use crate::commands::{bench, equations, eval, fastest, list, patterns, simulate, sweep};
+use crate::commands::{bench, equations, eval, fastest, list, patterns, simulate, sweep, track};
 use crate::limits::Limits;
 use crate::model_file::{FrictionChoice, BAUMGARTE};
 use crate::select;
@@ -133,6 +133,35 @@ enum Command {
         /// Keep each case's CSV in OUT/runs/.
         #[arg(long)]
         save_runs: bool,
+    },
+    /// Track the model's reference run with a controller on the nominal model, against a plant
+    /// that differs from it: CSV, a figure of the tip's path and error, a report.
+    Track {
+        /// A compiled model's name, or a model file.
+        model: String,
+        /// open_loop, ff_pd, computed_torque or slotine_li.
+        #[arg(long)]
+        controller: String,
+        /// How the plant differs: payload=KG, mass_scale=F, friction=1 (repeatable).
+        #[arg(long = "plant-param", value_name = "NAME=VALUE")]
+        plant: Vec<String>,
+        /// Controller rate (Hz), sample and hold.
+        #[arg(long, default_value_t = 1000.0, allow_hyphen_values = true)]
+        rate: f64,
+        /// Standard deviation of the noise on measured q (rad or m); on qd, 100 times it per s.
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        noise: f64,
+        /// Closed-loop natural frequency of every joint (Hz).
+        #[arg(long, default_value_t = 5.0, allow_hyphen_values = true)]
+        hz: f64,
+        /// Closed-loop damping ratio of every joint.
+        #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+        zeta: f64,
+        /// Torque limits to report saturation against (a limits file).
+        #[arg(long)]
+        limits: Option<String>,
+        #[arg(long, default_value = "track")]
+        out: String,
     },
     /// Median ns per evaluation of the generated and numeric terms, and the time of a full run.
     Bench {
@@ -277,6 +306,35 @@ fn run(cli: Cli) -> Result<(), Fail> {
             let args = sweep::SweepArgs { spec, out: out.clone(), jobs, shard, save_runs, progress: true };
             let (r, files) = sweep::sweep(&args)?;
             emit(&sweep::report(&r, &out, files.len()))?;
+        }
+        Command::Track { model, controller, plant, rate, noise, hz, zeta, limits, out } => {
+            let mut o = track::TrackOptions::new(&model, &controller);
+            (o.rate, o.noise, o.hz, o.zeta) = (rate, noise, hz, zeta);
+            for p in &plant {
+                let Some((name, value)) = p.split_once('=') else {
+                    return Err(Fail(format!("--plant-param `{p}`: write NAME=VALUE, e.g. --plant-param payload=2")));
+                };
+                let v: f64 = value
+                    .trim()
+                    .parse()
+                    .map_err(|_| Fail(format!("--plant-param {name}: `{value}` is not a number")))?;
+                o.plant.push((name.trim().to_string(), v));
+            }
+            if let Some(path) = &limits {
+                let text = std::fs::read_to_string(path)
+                    .map_err(|e| Fail(format!("cannot read limits file `{path}`: {e}")))?;
+                let (coords, points) = select::names(&model)?;
+                o.limits = Some(
+                    Limits::parse(&text, &coords, &points)
+                        .map_err(|e| Fail(format!("limits file `{path}`: {}", e.trim().replace('\n', " "))))?,
+                );
+            }
+            let start = std::time::Instant::now();
+            let t = track::track(&o)?;
+            let files = t.write(std::path::Path::new(&out))?;
+            let mut text = t.summary();
+            text += &format!("\nwrote {} files to {} in {:.2} s\n", files.len(), out, start.elapsed().as_secs_f64());
+            emit(&text)?;
         }
         Command::Bench { model, json, sweep_cases } => {
             let b = bench::run(&model, sweep_cases)?;

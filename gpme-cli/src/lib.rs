@@ -19,6 +19,7 @@ pub mod select;
 pub mod study;
 pub mod sweep;
 pub mod time_law;
+pub mod tracking;
 pub mod trajectory;
 
 /// A failure of the tool: one readable line (the CLI prints it and exits with 2).

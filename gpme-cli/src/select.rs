@@ -103,6 +103,12 @@ fn leak_info(m: &NumericModel, ranges: &[Option<[f64; 2]>]) -> &'static ModelInf
     info
 }
 
+/// A model read at run time as a `'static` description ([`Model::info`]): leaked once per
+/// distinct description.
+pub fn static_info(m: &NumericModel, ranges: &[Option<[f64; 2]>]) -> &'static ModelInfo {
+    leak_info(m, ranges)
+}
+
 fn leak_new_info(m: &NumericModel, ranges: &[Option<[f64; 2]>]) -> &'static ModelInfo {
     fn leak<T>(v: Vec<T>) -> &'static [T] {
         Box::leak(v.into_boxed_slice())

@@ -6,6 +6,7 @@
 //!
 //! | module | what |
 //! |---|---|
+//! | [`control`] | tracking controllers on the reference: references, feed-forward PD, computed torque, Slotine-Li |
 //! | `numeric`, `eval` (`std`) | the numeric path; one evaluation of every term, any size |
 //! | [`simulate`] | one right-hand side, the friction loop, RK4, stabilisation and initial conditions |
 //! | [`record`] | samples of a run, recorders, the run's summary |
@@ -17,6 +18,7 @@
 //! | [`linalg`], [`math`] | fixed-size LU; float functions from `std` or `libm` |
 #![cfg_attr(not(feature = "std"), no_std)]
 
+pub mod control;
 pub mod drive;
 #[cfg(feature = "std")]
 pub mod eval;

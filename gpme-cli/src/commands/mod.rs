@@ -9,3 +9,4 @@ pub mod list;
 pub mod patterns;
 pub mod simulate;
 pub mod sweep;
+pub mod track;
