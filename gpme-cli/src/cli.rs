@@ -142,10 +142,11 @@ enum Command {
         /// open_loop, ff_pd, computed_torque or slotine_li.
         #[arg(long)]
         controller: String,
-        /// How the plant differs: payload=KG, mass_scale=F, friction=1 (repeatable).
+        /// How the plant differs: payload=KG, mass_scale=F, friction=1, flexible_drive=1 (repeatable).
         #[arg(long = "plant-param", value_name = "NAME=VALUE")]
         plant: Vec<String>,
-        /// Controller rate (Hz), sample and hold.
+        /// Controller rate (Hz), sample and hold; 0: evaluated at every stage of the plant's
+        /// integration (continuous).
         #[arg(long, default_value_t = 1000.0, allow_hyphen_values = true)]
         rate: f64,
         /// Standard deviation of the noise on measured q (rad or m); on qd, 100 times it per s.

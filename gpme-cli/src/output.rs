@@ -34,6 +34,10 @@ pub fn place(
     let mut placed: Vec<PathBuf> = Vec::new();
     for (f, name) in files.iter().zip(&names) {
         let dest = out.join(name);
+        // A folder of outputs (a sweep's `runs/`) replaces the one an earlier run left.
+        if f.is_dir() && dest.is_dir() {
+            let _ = std::fs::remove_dir_all(&dest);
+        }
         if let Err(e) = std::fs::rename(f, &dest) {
             // Take back what this run already placed, so that no partial output is left.
             for p in &placed {

@@ -98,6 +98,9 @@ fn shards_run_as_separate_processes_merge_into_the_unsharded_run() {
     refused(&[s(&parts[0]), s(&parts[1]), s(&parts[2]), s(&parts[1])], "case 1 is in both");
     let other = spec_dir_run(&dir, "other", &SMALL.replace("m2 = [0.8, 3.2]", "m2 = [0.8, 3.3]"));
     refused(&[s(&parts[0]), s(&parts[1]), s(&other)], "another spec");
+    // Only a setting differs: the layout is the same, the digest is not.
+    let step = spec_dir_run(&dir, "step", &format!("{SMALL}[settings]\nh = 2e-4\n"));
+    refused(&[s(&parts[0]), s(&parts[1]), s(&step)], "another spec");
     refused(&[s(&dir.join("nothing-here"))], "summary.json");
 }
 

@@ -61,6 +61,14 @@ fn the_papers_model_with_friction_in_the_plant_only() {
     eprintln!("{errors:?}");
 }
 
+/// The paper's link-3 drive is a spring (s = 1e4 N m/rad): in the plant the controller's torque
+/// on psi3 goes through it, the spring's far end held between ticks.
+#[test]
+fn the_papers_flexible_drive_in_the_plant() {
+    let errors = every_law_beats_open_loop_tenfold("paper_4link", &["--plant-param", "flexible_drive=1", "--hz", "10"]);
+    eprintln!("{errors:?}");
+}
+
 /// With the plant equal to the model and the controller evaluated continuously, computed torque
 /// follows the reference to round-off: the reference's interpolation, the plant on the numeric
 /// path and the generated terms agree.
@@ -114,6 +122,10 @@ fn bad_input_is_one_line_with_exit_2() {
             "--noise",
         ),
         (&["track", "nosuch", "--controller", "ff_pd", "--out", o], "nosuch"),
+        (
+            &["track", "puma560_circle", "--controller", "ff_pd", "--plant-param", "flexible_drive=1", "--out", o],
+            "spring drive",
+        ),
     ];
     for (args, want) in cases {
         let (code, text, err) = gpme(args);

@@ -24,10 +24,11 @@ use crate::{fail, ToolError};
 pub const LAWS: [&str; 4] = ["open_loop", "ff_pd", "computed_torque", "slotine_li"];
 
 /// The plant's differences from the model, by their `--plant-param` names.
-pub const PLANT_PARAMS: [(&str, &str); 3] = [
+pub const PLANT_PARAMS: [(&str, &str); 4] = [
     ("payload", "kg: a point mass at the tip (the last link's origin when the tip is elsewhere)"),
     ("mass_scale", "-: every link's mass and inertia times this"),
     ("friction", "0 or 1: LuGre friction of the data file in the plant (the controller has none)"),
+    ("flexible_drive", "0 or 1: joints with a spring drive in the data file get their torque through it"),
 ];
 
 /// Everything `gpme track` takes.
@@ -84,7 +85,7 @@ fn check(o: &TrackOptions) -> Result<(), ToolError> {
         let ok = match name.as_str() {
             "payload" => v.is_finite() && *v >= 0.0,
             "mass_scale" => v.is_finite() && *v > 0.0,
-            _ => *v == 0.0 || *v == 1.0,
+            _ => *v == 0.0 || *v == 1.0, // friction, flexible_drive
         };
         if !ok {
             return fail(format!("--plant-param {name}={v}: {}", PLANT_PARAMS.iter().find(|p| p.0 == name).unwrap().1));
@@ -177,7 +178,7 @@ impl Job for TrackJob<'_> {
             .iter()
             .map(|s| ReferencePoint { t: s.t, q: s.q, qd: s.qd, qdd: s.qdd, tau: s.required })
             .collect();
-        let reference = Sampled::new(&samples).map_err(|e| ToolError(format!("the reference run: {e:?}")))?;
+        let reference = Sampled::new(&samples).map_err(|e| ToolError(format!("the reference run: {e}")))?;
         let plant = plant_model(self.numeric, o);
         let plant_info = select::static_info(&plant, &file.ranges());
         let plant = Fixed::<N, 0>::new(plant, plant_info).map_err(|e| ToolError(e.0))?;
@@ -188,8 +189,26 @@ impl Job for TrackJob<'_> {
         } else {
             None
         };
+        // A flexible drive: the controller commands the spring's far end (a motor position held
+        // over the tick) so that the spring would give its torque at the measured state; between
+        // ticks the spring's torque follows the link.
+        let mut springs = [None; N];
+        if param(o, "flexible_drive", 0.0) == 1.0 {
+            for (j, d) in setup.drives.iter().enumerate() {
+                if let gpme::runtime::Drive::Spring { stiffness, damping, .. } = *d {
+                    springs[j] = Some((stiffness, damping));
+                }
+            }
+            if springs.iter().all(Option::is_none) {
+                return fail(format!(
+                    "--plant-param flexible_drive=1: {} has no spring drive in its data file",
+                    info.name
+                ));
+            }
+        }
         let gains = Gains::<N>::uniform(o.hz, o.zeta);
-        let run = |c: &dyn Controller<N>| closed_loop(&model, &plant, friction, &samples, setup.settings, o, c);
+        let plant = Plant { model: &plant, friction, springs };
+        let run = |c: &dyn Controller<N>| closed_loop(&model, &plant, &samples, setup.settings, o, c);
         let ticks = match o.law.as_str() {
             "open_loop" => run(&OpenLoop { reference }),
             "ff_pd" => run(&FeedForwardPd::new(reference, &gains, &model)),
@@ -208,17 +227,25 @@ impl Job for TrackJob<'_> {
     }
 }
 
+/// The plant: its model, its friction, and per joint the spring `(stiffness, damping)` its
+/// torque goes through, if any.
+struct Plant<'a, const N: usize> {
+    model: &'a Fixed<N, 0>,
+    friction: Option<[gpme::runtime::LuGre; N]>,
+    springs: [Option<(f64, f64)>; N],
+}
+
 /// `--rate 0`: the controller evaluated at every stage of the plant's integration (an ideal
-/// continuous controller, no noise), the run recorded every 1 ms.
+/// continuous controller, no noise; a flexible drive then delivers the torque exactly), the run
+/// recorded every 1 ms.
 fn continuous<const N: usize, const M: usize, Mo: Model<N, M>>(
     model: &Mo,
-    plant: &Fixed<N, 0>,
-    friction: Option<[gpme::runtime::LuGre; N]>,
+    plant: &Plant<N>,
     samples: &[ReferencePoint<N>],
     settings: Settings,
     controller: &dyn Controller<N>,
 ) -> Result<Vec<Tick<N>>, ToolError> {
-    let reference = Sampled::new(samples).map_err(|e| ToolError(format!("the reference run: {e:?}")))?;
+    let reference = Sampled::new(samples).map_err(|e| ToolError(format!("the reference run: {e}")))?;
     let every = ((1e-3 / settings.h).round() as usize).max(1);
     let steps = ((samples[samples.len() - 1].t - samples[0].t) / settings.h).round() as usize;
     let force = |t: f64, q: &[f64; N], qd: &[f64; N], f: &mut [f64; N]| {
@@ -227,7 +254,12 @@ fn continuous<const N: usize, const M: usize, Mo: Model<N, M>>(
             f[j] += tau[j];
         }
     };
-    let problem = Problem { model: plant, drives: [gpme::runtime::Drive::Constant(0.0); N], friction, extra: force };
+    let problem = Problem {
+        model: plant.model,
+        drives: [gpme::runtime::Drive::Constant(0.0); N],
+        friction: plant.friction,
+        extra: force,
+    };
     let mut sim = Simulation::<N, 0>::new(settings);
     let first = &samples[0];
     let mut s = State { t: first.t, q: first.q, qd: first.qd, z: [0.0; N] };
@@ -255,29 +287,39 @@ fn gaussian(rng: &mut Rng) -> f64 {
 }
 
 /// The loop: every `1 / rate` s the controller reads the (noisy) plant state and its torque is
-/// held until the next tick while the plant is integrated with the data file's step.
+/// held until the next tick while the plant is integrated with steps of at most the data file's
+/// `h`, a whole number of them per tick.
 fn closed_loop<const N: usize, const M: usize, Mo: Model<N, M>>(
     model: &Mo,
-    plant: &Fixed<N, 0>,
-    friction: Option<[gpme::runtime::LuGre; N]>,
+    plant: &Plant<N>,
     samples: &[ReferencePoint<N>],
     settings: Settings,
     o: &TrackOptions,
     controller: &dyn Controller<N>,
 ) -> Result<Vec<Tick<N>>, ToolError> {
     if o.rate == 0.0 {
-        return continuous(model, plant, friction, samples, settings, controller);
+        return continuous(model, plant, samples, settings, controller);
+    }
+    if o.rate * settings.h > 1.0 + 1e-9 {
+        return fail(format!(
+            "--rate {}: at most {} Hz, one tick per step of the plant (h = {} s); --rate 0 runs the controller continuously",
+            o.rate,
+            1.0 / settings.h,
+            settings.h
+        ));
     }
     let period = 1.0 / o.rate;
+    // The plant steps at most the data file's h, a whole number of steps a tick.
     let sub = ((period / settings.h).round() as usize).max(1);
     let h = period / sub as f64;
     let t_end = samples[samples.len() - 1].t;
-    let ticks = (t_end / period).round() as usize;
+    // Ticks inside the reference only: a tick past its end would track a frozen reference.
+    let ticks = (t_end / period + 1e-9).floor() as usize;
     let mut sim = Simulation::<N, 0>::new(Settings { h, ..settings });
     let first = &samples[0];
     let mut s = State { t: 0.0, q: first.q, qd: first.qd, z: [0.0; N] };
     let mut rng = Rng::new(o.seed);
-    let reference = Sampled::new(samples).map_err(|e| ToolError(format!("the reference run: {e:?}")))?;
+    let reference = Sampled::new(samples).map_err(|e| ToolError(format!("the reference run: {e}")))?;
     let mut out = Vec::with_capacity(ticks + 1);
     for k in 0..=ticks {
         let t = k as f64 * period;
@@ -294,12 +336,28 @@ fn closed_loop<const N: usize, const M: usize, Mo: Model<N, M>>(
         if k == ticks {
             break;
         }
-        let held = move |_: f64, _: &[f64; N], _: &[f64; N], f: &mut [f64; N]| {
+        // The spring's far end, held: where it gives `tau` at the measured state.
+        let mut end = [0.0; N];
+        for j in 0..N {
+            if let Some((k, c)) = plant.springs[j] {
+                end[j] = q[j] + (tau[j] + c * qd[j]) / k;
+            }
+        }
+        let springs = plant.springs;
+        let held = move |_: f64, q: &[f64; N], qd: &[f64; N], f: &mut [f64; N]| {
             for j in 0..N {
-                f[j] += tau[j];
+                f[j] += match springs[j] {
+                    Some((k, c)) => k * (end[j] - q[j]) - c * qd[j],
+                    None => tau[j],
+                };
             }
         };
-        let problem = Problem { model: plant, drives: [gpme::runtime::Drive::Constant(0.0); N], friction, extra: held };
+        let problem = Problem {
+            model: plant.model,
+            drives: [gpme::runtime::Drive::Constant(0.0); N],
+            friction: plant.friction,
+            extra: held,
+        };
         for _ in 0..sub {
             let (next, _) =
                 sim.step(&problem, &s).map_err(|e| ToolError(format!("the plant stopped at t = {} s: {e}", s.t)))?;

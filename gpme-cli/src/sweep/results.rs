@@ -93,7 +93,7 @@ impl Results {
             }
         }
         let n = feasible.len();
-        let done = feasible.iter().filter(|f| **f).count();
+        let feasible_count = feasible.iter().filter(|f| **f).count();
         json!({
             "gpme": env!("CARGO_PKG_VERSION"),
             "spec_digest": self.digest,
@@ -101,8 +101,8 @@ impl Results {
             "cases": self.total,
             "shard": self.shard.map(|(k, n)| json!({ "k": k, "n": n })),
             "ran": n,
-            "feasible": done,
-            "infeasible": count("completed") - done,
+            "feasible": feasible_count,
+            "infeasible": count("completed").saturating_sub(feasible_count),
             "stopped": count("stopped"),
             "failed": count("failed"),
             "first_exceeded": first,
@@ -129,6 +129,9 @@ impl Results {
             .map_err(|e| bad(&format!("its `layout` is unreadable: {e}")))?;
         let digest = s["spec_digest"].as_str().ok_or_else(|| bad("no `spec_digest`"))?.to_string();
         let total = s["cases"].as_u64().ok_or_else(|| bad("no `cases`"))? as usize;
+        if total == 0 || total > crate::sweep::spec::MAX_CASES {
+            return Err(bad(&format!("`cases` = {total} is not a spec's number of cases")));
+        }
         let shard = match &s["shard"] {
             Value::Null => None,
             v => Some((

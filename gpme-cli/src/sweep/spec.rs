@@ -205,10 +205,12 @@ impl Spec {
         Limits::parse(&text, coordinates, points).map_err(|e| format!("[limits]: {}", e.trim().replace('\n', " ")))
     }
 
-    /// A digest of the spec as parsed (not as written: comments and spacing do not count), to
-    /// tell shard outputs of one spec from those of another.
+    /// A digest of the spec as parsed (not as written: comments and spacing do not count), of
+    /// the model file's text (a compiled model: its name), and of the tool's version, to tell
+    /// shard outputs of one spec, model and build from those of another.
     pub fn digest(&self) -> String {
-        let json = serde_json::to_string(self).unwrap_or_default();
+        let model = std::fs::read_to_string(&self.model_path).unwrap_or_default();
+        let json = serde_json::to_string(self).unwrap_or_default() + &model + env!("CARGO_PKG_VERSION");
         // FNV-1a, 64 bits: a fingerprint, not a defence against a crafted collision.
         let hash =
             json.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3));
@@ -259,8 +261,10 @@ fn axis_values(name: &str, value: &toml::Value) -> Result<Values, String> {
     if let Some(x) = numbers.iter().find(|x| !x.is_finite()) {
         return Err(format!("grid.{name}: {x} is not a finite number"));
     }
-    if let Some(k) = (1..numbers.len()).find(|&k| numbers[..k].contains(&numbers[k])) {
-        return Err(format!("grid.{name}: {} is listed twice", numbers[k]));
+    let mut sorted = numbers.clone();
+    sorted.sort_by(f64::total_cmp);
+    if let Some(w) = sorted.windows(2).find(|w| w[0] == w[1]) {
+        return Err(format!("grid.{name}: {} is listed twice", w[0]));
     }
     Ok(Values::Numbers(numbers))
 }
@@ -275,13 +279,18 @@ fn range(name: &str, r: &Range) -> Result<Vec<f64>, String> {
             r.steps, r.from, r.to
         ));
     }
+    if r.steps > MAX_CASES {
+        return Err(format!("grid.{name}: steps = {} is more than the {MAX_CASES} cases a spec may have", r.steps));
+    }
     if r.steps == 1 {
         return Ok(vec![r.from]);
     }
     let n = (r.steps - 1) as f64;
     // Inner points to 12 significant digits, so 0.2 to 0.4 in 5 steps gives 0.3, not
     // 0.30000000000000004: values read as written in results.csv and on figure axes.
-    let round = |x: f64| format!("{x:.11e}").parse().unwrap_or(x);
+    // A point within round-off of 0 (from -0.1 to 0.2 in 4 steps) is 0.
+    let span = (r.to - r.from).abs();
+    let round = |x: f64| if x.abs() <= 1e-12 * span { 0.0 } else { format!("{x:.11e}").parse().unwrap_or(x) };
     if r.scale == Scale::Log {
         if !(r.from > 0.0 && r.to > 0.0) {
             return Err(format!("grid.{name}: a log range needs from > 0 and to > 0"));
@@ -333,6 +342,8 @@ mod tests {
     fn a_linear_range_ends_where_it_says() {
         let s = Spec::parse("model = \"m\"\n[grid]\nb = { from = 0.1, to = 0.3, steps = 3 }\n").unwrap();
         assert_eq!(s.axes[0].values, Values::Numbers(vec![0.1, 0.2, 0.3]));
+        let s = Spec::parse("model = \"m\"\n[grid]\nb = { from = -0.1, to = 0.2, steps = 4 }\n").unwrap();
+        assert_eq!(s.axes[0].values, Values::Numbers(vec![-0.1, 0.0, 0.1, 0.2]));
     }
 
     #[test]
@@ -350,6 +361,7 @@ mod tests {
             ("model = \"m\"\n[settings]\nfriction = \"sometimes\"\n[grid]\na = [1]\n", "settings.friction"),
             ("model = \"m\"\n[settings]\nstep = 1\n[grid]\na = [1]\n", "unknown field `step`"),
             ("model = \"m\"\n[grid]\na = { from = 0, to = 1, steps = 100000 }\nb = { from = 0, to = 1, steps = 1000 }\n", "more than"),
+            ("model = \"m\"\n[grid]\na = { from = 0, to = 1, steps = 1000000000000 }\n", "steps = 1000000000000"),
         ];
         for (text, want) in cases {
             let e = Spec::parse(text).unwrap_err();

@@ -23,8 +23,23 @@ pub trait Reference<const N: usize> {
 pub enum ReferenceError {
     /// Fewer than two samples.
     TooFew,
-    /// The samples are not on one uniform, increasing time grid (the sample named).
+    /// The samples are not on one uniform, increasing time grid (the sample named); only the
+    /// last interval may be shorter (a run whose end is not a whole number of steps).
     NotUniform(usize),
+}
+
+impl core::fmt::Display for ReferenceError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            ReferenceError::TooFew => f.write_str("a reference needs at least two samples"),
+            ReferenceError::NotUniform(k) => {
+                write!(
+                    f,
+                    "sample {k} of the reference is off its uniform time grid (only the last step may be shorter)"
+                )
+            }
+        }
+    }
 }
 
 /// A reference sampled on a uniform grid (a recorded run). Between two samples `q` is the quintic
@@ -44,12 +59,17 @@ impl<'a, const N: usize> Sampled<'a, N> {
             return Err(ReferenceError::TooFew);
         }
         let t0 = samples[0].t;
-        let dt = (samples[samples.len() - 1].t - t0) / (samples.len() - 1) as f64;
+        let dt = samples[1].t - t0;
         if !(dt > 0.0 && dt.is_finite()) {
             return Err(ReferenceError::NotUniform(1));
         }
+        let last = samples.len() - 1;
         for (k, s) in samples.iter().enumerate() {
-            if (s.t - (t0 + k as f64 * dt)).abs() > 1e-9 * dt.max(s.t.abs() * 1e-6) + 1e-12 {
+            let on_grid = t0 + k as f64 * dt;
+            let off = (s.t - on_grid).abs() > 1e-9 * dt + 1e-15 * s.t.abs();
+            // The last sample may come early: a run's last step is shortened to end at t_end.
+            let short_last = k == last && k > 1 && s.t > samples[k - 1].t && s.t < on_grid;
+            if off && !short_last {
                 return Err(ReferenceError::NotUniform(k));
             }
         }
@@ -77,7 +97,7 @@ impl<const N: usize> Reference<N> for Sampled<'_, N> {
         let x = (t - self.t0) / self.dt;
         let k = (libm::floor(x) as usize).min(last - 1);
         let (a, b) = (&self.samples[k], &self.samples[k + 1]);
-        let h = self.dt;
+        let h = b.t - a.t;
         let s = ((t - a.t) / h).clamp(0.0, 1.0);
         let (s2, s3) = (s * s, s * s * s);
         let (s4, s5) = (s3 * s, s3 * s2);
@@ -149,6 +169,9 @@ mod tests {
     fn samples_off_a_uniform_grid_are_refused() {
         let p = |t: f64| ReferencePoint { t, q: [0.0], qd: [0.0], qdd: [0.0], tau: [0.0] };
         assert_eq!(Sampled::new(&[p(0.0)]).unwrap_err(), ReferenceError::TooFew);
-        assert_eq!(Sampled::new(&[p(0.0), p(0.1), p(0.25)]).unwrap_err(), ReferenceError::NotUniform(1));
+        assert_eq!(Sampled::new(&[p(0.0), p(0.1), p(0.25)]).unwrap_err(), ReferenceError::NotUniform(2));
+        assert_eq!(Sampled::new(&[p(0.0), p(0.1), p(0.15), p(0.3)]).unwrap_err(), ReferenceError::NotUniform(2));
+        // A shorter last step is a run's end between steps.
+        assert!(Sampled::new(&[p(0.0), p(0.1), p(0.2), p(0.25)]).is_ok());
     }
 }

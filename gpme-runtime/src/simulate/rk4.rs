@@ -149,6 +149,8 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             return Err(SimError::BadSettings);
         }
         check_time_law(p.model)?;
+        // A run does not continue an earlier one: no stage starts from another run's forces.
+        self.last_step_normal_force = None;
         let (full, last_step) = step_plan(t_end - t0, h);
         let mut s = initial;
         let n = full + usize::from(last_step.is_some());
