@@ -10,8 +10,11 @@
 //!
 //! `(M_i + sum_k M_k D_ki) qdd = F_i + sum_k F_k D_ki`,  with  `F = Q - h - g`,
 //!
-//! completed by the acceleration-level constraints `A qdd = -b` (eq. 10.3-10.4): one `N`-by-`N`
-//! system.
+//! completed by the acceleration-level constraints `A qdd = -b` (eq. 10.3-10.4). Those give
+//! `qdd_dc = D qdd_ic + c` with `c = -K_dc^-1 b`, so with `T = [I; D]` (the map of eq. 11 from
+//! the independent velocities to all of them) eq. (12) is the symmetric positive definite
+//! system `(T' M T) qdd_ic = T' (F - M c)` in the independent accelerations alone: it is solved
+//! so, by Cholesky, rather than as one `N`-by-`N` system with pivoting (the same equations).
 //!
 //! The multiplier form `[M A'; A 0][qdd; -lambda] = [F; -b]` is not in the paper; it is here as
 //! an independent check of eq. (12) and for the constraint forces: `lambda` are the Lagrange
@@ -26,7 +29,7 @@
 //! dependent coordinate of `paper_4link`, which acts only through `D'`, dissipates exactly its
 //! power `c qd^2` (`tests/reference_dynamics.rs`).
 
-use crate::linalg::{Lu, Singular};
+use crate::linalg::{Cholesky, Lu, Singular};
 use crate::Terms;
 
 /// `D[l][i] = d qd_(dependent l) / d qd_i` for independent coordinates `i` (zero elsewhere).
@@ -59,6 +62,14 @@ pub fn velocity_map<const N: usize, const M: usize>(
     a: &[[f64; N]; M],
     split: Split,
 ) -> Result<VelocityMap<N, M>, Singular> {
+    Ok(kdc_and_velocity_map(a, split)?.1)
+}
+
+/// `K_dc` factorised, and `D`.
+fn kdc_and_velocity_map<const N: usize, const M: usize>(
+    a: &[[f64; N]; M],
+    split: Split,
+) -> Result<(Lu<M>, VelocityMap<N, M>), Singular> {
     let lu = factor_kdc(a, split)?;
     let mut d = [[0.0; N]; M];
     for &i in split.independent {
@@ -71,15 +82,19 @@ pub fn velocity_map<const N: usize, const M: usize>(
             d[l][i] = col[l];
         }
     }
-    Ok(d)
+    Ok((lu, d))
 }
 
 /// Eq. (12) assembled and factorised at one state; the right-hand side can be re-solved for
 /// different forces (the friction loop changes only `Q`).
 #[derive(Clone, Copy, Debug)]
 pub struct Gpme<const N: usize, const M: usize> {
-    lu: Lu<N>,
+    kdc: Lu<M>,
     d: VelocityMap<N, M>,
+    /// `T' M T` over the independent coordinates, factorised.
+    reduced: Cholesky<N>,
+    /// `M[c][k]` for the dependent coordinates `k` (row `l` of `split.dependent`): `M c`.
+    mass_dependent: [[f64; M]; N],
 }
 
 /// Why eq. (12) could not be solved.
@@ -95,21 +110,37 @@ pub enum GpmeError {
 
 impl<const N: usize, const M: usize> Gpme<N, M> {
     pub fn assemble(terms: &Terms<N, M>, split: Split) -> Result<Gpme<N, M>, GpmeError> {
-        let d = velocity_map(&terms.a, split).map_err(|_| GpmeError::SingularKdc)?;
+        let (kdc, d) = kdc_and_velocity_map(&terms.a, split).map_err(|_| GpmeError::SingularKdc)?;
+        let m = &terms.mass;
+        // M T, column r for the independent coordinate i_r: M[:, i_r] + sum_l M[:, k_l] D[l][i_r].
+        let mut mt = [[0.0; N]; N];
+        let mut mass_dependent = [[0.0; M]; N];
+        for c in 0..N {
+            for (l, &k) in split.dependent.iter().enumerate() {
+                mass_dependent[c][l] = m[c][k];
+            }
+            for (r, &i) in split.independent.iter().enumerate() {
+                let mut v = m[c][i];
+                for (l, &k) in split.dependent.iter().enumerate() {
+                    v += m[c][k] * d[l][i];
+                }
+                mt[c][r] = v;
+            }
+        }
+        // T' (M T): row r is row i_r of M T plus D[l][i_r] times row k_l.
+        let n = split.independent.len();
         let mut s = [[0.0; N]; N];
         for (r, &i) in split.independent.iter().enumerate() {
-            for c in 0..N {
-                let mut v = terms.mass[i][c];
+            for c in 0..n {
+                let mut v = mt[i][c];
                 for (l, &k) in split.dependent.iter().enumerate() {
-                    v += terms.mass[k][c] * d[l][i];
+                    v += d[l][i] * mt[k][c];
                 }
                 s[r][c] = v;
             }
         }
-        let n_ind = split.independent.len();
-        s[n_ind..n_ind + M].copy_from_slice(&terms.a);
-        let lu = Lu::new(&s).map_err(|_| GpmeError::SingularSystem)?;
-        Ok(Gpme { lu, d })
+        let reduced = Cholesky::new_partial(&s, n).map_err(|_| GpmeError::SingularSystem)?;
+        Ok(Gpme { kdc, d, reduced, mass_dependent })
     }
 
     /// `D = dqd_dc/dqd_ic` at this state.
@@ -119,21 +150,66 @@ impl<const N: usize, const M: usize> Gpme<N, M> {
 
     /// `qdd` for generalised forces `f = Q - h - g` and constraint bias `b`.
     pub fn solve(&self, split: Split, f: &[f64; N], b: &[f64; M]) -> [f64; N] {
-        let mut rhs = [0.0; N];
-        for (r, &i) in split.independent.iter().enumerate() {
-            let mut v = f[i];
-            for (l, &k) in split.dependent.iter().enumerate() {
-                v += f[k] * self.d[l][i];
-            }
-            rhs[r] = v;
-        }
-        let n_ind = split.independent.len();
-        for k in 0..M {
-            rhs[n_ind + k] = -b[k];
-        }
-        self.lu.solve(&mut rhs);
-        rhs
+        self.solve_with(split, f, &self.bias(split, b))
     }
+
+    /// What a solve needs of the bias `b` alone, for a loop that re-solves with one `b` and
+    /// new forces (the friction loop): `c = -K_dc^-1 b` and `T' M c`.
+    pub fn bias(&self, split: Split, b: &[f64; M]) -> Bias<N, M> {
+        let mut c = [0.0; M];
+        for k in 0..M {
+            c[k] = -b[k];
+        }
+        self.kdc.solve(&mut c);
+        let mut mc = [0.0; N];
+        for (row, md) in mc.iter_mut().zip(&self.mass_dependent) {
+            for l in 0..M {
+                *row += md[l] * c[l];
+            }
+        }
+        let mut tmc = [0.0; N];
+        for (r, &i) in split.independent.iter().enumerate() {
+            let mut v = mc[i];
+            for (l, &k) in split.dependent.iter().enumerate() {
+                v += self.d[l][i] * mc[k];
+            }
+            tmc[r] = v;
+        }
+        Bias { c, tmc }
+    }
+
+    /// `qdd` for forces `f` and a prepared bias ([`Gpme::bias`]).
+    pub fn solve_with(&self, split: Split, f: &[f64; N], bias: &Bias<N, M>) -> [f64; N] {
+        // T' (f - M c) over the independent coordinates, then the reduced system.
+        let mut x = [0.0; N];
+        for (r, &i) in split.independent.iter().enumerate() {
+            let mut v = f[i] - bias.tmc[r];
+            for (l, &k) in split.dependent.iter().enumerate() {
+                v += self.d[l][i] * f[k];
+            }
+            x[r] = v;
+        }
+        self.reduced.solve(&mut x);
+        let mut qdd = [0.0; N];
+        for (r, &i) in split.independent.iter().enumerate() {
+            qdd[i] = x[r];
+        }
+        for (l, &k) in split.dependent.iter().enumerate() {
+            let mut v = bias.c[l];
+            for (r, &i) in split.independent.iter().enumerate() {
+                v += self.d[l][i] * x[r];
+            }
+            qdd[k] = v;
+        }
+        qdd
+    }
+}
+
+/// The bias's part of a solve of eq. (12) (see [`Gpme::bias`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Bias<const N: usize, const M: usize> {
+    c: [f64; M],
+    tmc: [f64; N],
 }
 
 /// The multiplier form, solved by block elimination through the Schur complement `A M^-1 A'`:

@@ -101,6 +101,69 @@ impl<const N: usize> Lu<N> {
     }
 }
 
+/// `A = L L'` of the leading `n`-by-`n` block of a symmetric positive definite matrix (the
+/// projected mass matrix of eq. 12), stored in place; half the work of an LU and no pivoting.
+#[derive(Clone, Copy, Debug)]
+pub struct Cholesky<const N: usize> {
+    l: [[f64; N]; N],
+    inv_diag: [f64; N],
+    n: usize,
+}
+
+impl<const N: usize> Cholesky<N> {
+    /// Fails at the first column whose pivot is not positive beyond [`PIVOT_TOLERANCE`] of the
+    /// largest diagonal entry (not positive definite, or NaN).
+    #[inline(always)]
+    pub fn new_partial(a: &[[f64; N]; N], n: usize) -> Result<Cholesky<N>, Singular> {
+        let mut l = [[0.0; N]; N];
+        let mut inv_diag = [0.0; N];
+        let mut scale = 0.0f64;
+        for (i, row) in a[..n].iter().enumerate() {
+            scale = scale.max(row[i].abs());
+        }
+        for j in 0..n {
+            let mut d = a[j][j];
+            for k in 0..j {
+                d -= l[j][k] * l[j][k];
+            }
+            if d.is_nan() || d <= PIVOT_TOLERANCE * scale {
+                return Err(Singular { column: j });
+            }
+            let r = crate::math::sqrt(d);
+            l[j][j] = r;
+            inv_diag[j] = 1.0 / r;
+            for i in j + 1..n {
+                let mut v = a[i][j];
+                for k in 0..j {
+                    v -= l[i][k] * l[j][k];
+                }
+                l[i][j] = v * inv_diag[j];
+            }
+        }
+        Ok(Cholesky { l, inv_diag, n })
+    }
+
+    /// Solves `A x = b` for the leading `n` entries, in place.
+    #[inline(always)]
+    pub fn solve(&self, b: &mut [f64; N]) {
+        let n = self.n;
+        for i in 0..n {
+            let mut s = b[i];
+            for k in 0..i {
+                s -= self.l[i][k] * b[k];
+            }
+            b[i] = s * self.inv_diag[i];
+        }
+        for i in (0..n).rev() {
+            let mut s = b[i];
+            for k in i + 1..n {
+                s -= self.l[k][i] * b[k];
+            }
+            b[i] = s * self.inv_diag[i];
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -120,5 +183,20 @@ mod tests {
         let mut b = [4.0, 7.0];
         lu.solve_partial(&mut b, 1);
         assert_eq!(b, [2.0, 7.0]);
+    }
+
+    #[test]
+    fn cholesky_solves_and_refuses_what_is_not_positive_definite() {
+        let a = [[4.0, 2.0, 0.6, 9.0], [2.0, 5.0, 1.0, 9.0], [0.6, 1.0, 3.0, 9.0], [9.0, 9.0, 9.0, 9.0]];
+        let c = Cholesky::new_partial(&a, 3).unwrap();
+        let mut b = [1.0, -2.0, 0.5, 7.0];
+        c.solve(&mut b);
+        for i in 0..3 {
+            let r: f64 = (0..3).map(|j| a[i][j] * b[j]).sum();
+            assert!((r - [1.0, -2.0, 0.5][i]).abs() < 1e-14, "{i}: {r}");
+        }
+        assert_eq!(b[3], 7.0, "entries past n are left alone");
+        assert!(Cholesky::new_partial(&[[1.0, 2.0], [2.0, 1.0]], 2).is_err());
+        assert!(Cholesky::new_partial(&[[f64::NAN, 0.0], [0.0, 1.0]], 2).is_err());
     }
 }
