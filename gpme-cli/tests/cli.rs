@@ -1,15 +1,7 @@
 //! The `gpme` binary: output shape, and bad input as one line with exit code 2.
 
-use std::process::Command;
-
-fn gpme(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_gpme")).args(args).output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
+mod common;
+use common::gpme;
 
 fn states_file(name: &str, text: &str) -> String {
     let p = std::env::temp_dir().join(format!("gpme-cli-{}-{name}.json", std::process::id()));

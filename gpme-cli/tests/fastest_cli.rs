@@ -1,17 +1,9 @@
 //! `gpme fastest`: the shortest duration of a timed motion within limits (issue 10, item 4).
 
-use std::process::Command;
-
 const LIMITS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/limits/puma560_line.toml");
 
-fn gpme(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_gpme")).args(args).output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
+mod common;
+use common::gpme;
 
 fn check_at(t: f64) -> i32 {
     let param = format!("T={t}");

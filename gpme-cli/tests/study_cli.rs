@@ -1,16 +1,9 @@
 //! `gpme simulate`, `check` and `bench` run as a user would: files, exit codes, bad input.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-fn gpme(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_gpme")).args(args).output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
+mod common;
+use common::gpme;
 
 fn scratch(name: &str) -> PathBuf {
     let p = std::env::temp_dir().join(format!("gpme-study-{}-{name}", std::process::id()));

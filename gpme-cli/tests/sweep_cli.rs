@@ -7,14 +7,8 @@ use std::process::Command;
 
 const EXAMPLES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/sweeps");
 
-fn gpme(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_gpme")).args(args).output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
+mod common;
+use common::gpme;
 
 fn scratch(name: &str) -> PathBuf {
     let p = std::env::temp_dir().join(format!("gpme-sweep-{}-{name}", std::process::id()));

@@ -1,17 +1,10 @@
-//! `gpme track` (issue 11): the README's two cases, where every law must cut the open-loop tip
+//! `gpme track` (issue 11): the README's three cases, where every law must cut the open-loop tip
 //! error at least tenfold; computed torque on a perfect plant; and bad input.
 
 use std::path::PathBuf;
-use std::process::Command;
 
-fn gpme(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_gpme")).args(args).output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
+mod common;
+use common::gpme;
 
 fn scratch(name: &str) -> PathBuf {
     let p = std::env::temp_dir().join(format!("gpme-track-{}-{name}", std::process::id()));
