@@ -10,7 +10,6 @@ use plotters::prelude::*;
 use serde_json::{json, Value};
 
 use crate::commands::track::TrackOptions;
-use crate::limits::Limits;
 use crate::output::place;
 use crate::plots::{err, legend, COLOURS};
 use crate::ToolError;
@@ -48,15 +47,10 @@ impl<const N: usize> Tick<N> {
 #[derive(Clone, Debug)]
 pub struct Tracking {
     pub model: String,
-    pub law: String,
+    /// What was run: the law, the plant, the rate, noise, gains and limits.
+    pub options: TrackOptions,
     pub coordinates: Vec<String>,
     pub revolute: Vec<bool>,
-    pub plant: Vec<(String, f64)>,
-    pub rate: f64,
-    pub noise: f64,
-    pub hz: f64,
-    pub zeta: f64,
-    pub limits: Option<Limits>,
     pub t: Vec<f64>,
     /// `q_r[j][i]`: coordinate `j` at tick `i`; likewise `q` and `tau`.
     pub q_r: Vec<Vec<f64>>,
@@ -73,15 +67,9 @@ impl Tracking {
         };
         Tracking {
             model: info.name.to_string(),
-            law: o.law.clone(),
+            options: o.clone(),
             coordinates: info.coordinates.iter().map(|c| c.to_string()).collect(),
             revolute: info.joints.iter().map(|j| *j == JointKind::Revolute).collect(),
-            plant: o.plant.clone(),
-            rate: o.rate,
-            noise: o.noise,
-            hz: o.hz,
-            zeta: o.zeta,
-            limits: o.limits.clone(),
             t: ticks.iter().map(|x| x.t).collect(),
             q_r: col(&|x, j| x.q_r[j]),
             q: col(&|x, j| x.q[j]),
@@ -124,7 +112,7 @@ impl Tracking {
 
     /// Per joint with a torque limit: `(name, limit, ticks above it, largest excess)`.
     pub fn saturation(&self) -> Vec<(String, f64, usize, f64)> {
-        let Some(l) = &self.limits else { return vec![] };
+        let Some(l) = &self.options.limits else { return vec![] };
         let mut out = Vec::new();
         for (j, name) in self.coordinates.iter().enumerate() {
             let Some(limit) = l.joints.get(name).and_then(|x| x.torque) else { continue };
@@ -148,12 +136,12 @@ impl Tracking {
             .collect();
         json!({
             "model": self.model,
-            "controller": self.law,
-            "plant": self.plant.iter().map(|(n, v)| (n.clone(), json!(v))).collect::<serde_json::Map<_, _>>(),
-            "rate_hz": self.rate,
-            "noise": self.noise,
-            "natural_frequency_hz": self.hz,
-            "damping_ratio": self.zeta,
+            "controller": self.options.law,
+            "plant": self.options.plant.iter().map(|(n, v)| (n.clone(), json!(v))).collect::<serde_json::Map<_, _>>(),
+            "rate_hz": self.options.rate,
+            "noise": self.options.noise,
+            "natural_frequency_hz": self.options.hz,
+            "damping_ratio": self.options.zeta,
             "ticks": self.t.len(),
             "rms_tip_error_m": self.rms_tip_error(),
             "max_tip_error_m": self.max_tip_error(),
@@ -167,10 +155,10 @@ impl Tracking {
         let mut s = format!(
             "{} tracked by {} {} ({} Hz, zeta {}): tip error rms {:.3e} m, max {:.3e} m\n",
             self.model,
-            self.law,
-            if self.rate > 0.0 { format!("at {} Hz", self.rate) } else { "continuously".into() },
-            self.hz,
-            self.zeta,
+            self.options.law,
+            if self.options.rate > 0.0 { format!("at {} Hz", self.options.rate) } else { "continuously".into() },
+            self.options.hz,
+            self.options.zeta,
             self.rms_tip_error(),
             self.max_tip_error()
         );
@@ -247,7 +235,7 @@ impl Tracking {
             });
         let pad = 0.05 * (x1 - x0).max(y1 - y0).max(1e-6);
         let mut chart = ChartBuilder::on(&left)
-            .caption(format!("{}: tip path ({})", self.model, self.law), ("sans-serif", 16))
+            .caption(format!("{}: tip path ({})", self.model, self.options.law), ("sans-serif", 16))
             .margin(10)
             .x_label_area_size(40)
             .y_label_area_size(60)

@@ -208,7 +208,7 @@ impl Job for TrackJob<'_> {
         }
         let gains = Gains::<N>::uniform(o.hz, o.zeta);
         let plant = Plant { model: &plant, friction, springs };
-        let run = |c: &dyn Controller<N>| closed_loop(&model, &plant, &samples, setup.settings, o, c);
+        let run = |c: &dyn Controller<N>| closed_loop(&model, &plant, reference, setup.settings, o, c);
         let ticks = match o.law.as_str() {
             "open_loop" => run(&OpenLoop { reference }),
             "ff_pd" => run(&FeedForwardPd::new(reference, &gains, &model)),
@@ -241,13 +241,12 @@ struct Plant<'a, const N: usize> {
 fn continuous<const N: usize, const M: usize, Mo: Model<N, M>>(
     model: &Mo,
     plant: &Plant<N>,
-    samples: &[ReferencePoint<N>],
+    reference: Sampled<'_, N>,
     settings: Settings,
     controller: &dyn Controller<N>,
 ) -> Result<Vec<Tick<N>>, ToolError> {
-    let reference = Sampled::new(samples).map_err(|e| ToolError(format!("the reference run: {e}")))?;
     let every = ((1e-3 / settings.h).round() as usize).max(1);
-    let steps = ((samples[samples.len() - 1].t - samples[0].t) / settings.h).round() as usize;
+    let steps = ((reference.end() - reference.start()) / settings.h).round() as usize;
     let force = |t: f64, q: &[f64; N], qd: &[f64; N], f: &mut [f64; N]| {
         let tau = controller.torque(t, q, qd);
         for j in 0..N {
@@ -261,7 +260,7 @@ fn continuous<const N: usize, const M: usize, Mo: Model<N, M>>(
         extra: force,
     };
     let mut sim = Simulation::<N, 0>::new(settings);
-    let first = &samples[0];
+    let first = gpme::runtime::control::Reference::at(&reference, reference.start());
     let mut s = State { t: first.t, q: first.q, qd: first.qd, z: [0.0; N] };
     let mut out = Vec::with_capacity(steps / every + 1);
     for k in 0..=steps {
@@ -292,13 +291,13 @@ fn gaussian(rng: &mut Rng) -> f64 {
 fn closed_loop<const N: usize, const M: usize, Mo: Model<N, M>>(
     model: &Mo,
     plant: &Plant<N>,
-    samples: &[ReferencePoint<N>],
+    reference: Sampled<'_, N>,
     settings: Settings,
     o: &TrackOptions,
     controller: &dyn Controller<N>,
 ) -> Result<Vec<Tick<N>>, ToolError> {
     if o.rate == 0.0 {
-        return continuous(model, plant, samples, settings, controller);
+        return continuous(model, plant, reference, settings, controller);
     }
     if o.rate * settings.h > 1.0 + 1e-9 {
         return fail(format!(
@@ -312,14 +311,13 @@ fn closed_loop<const N: usize, const M: usize, Mo: Model<N, M>>(
     // The plant steps at most the data file's h, a whole number of steps a tick.
     let sub = ((period / settings.h).round() as usize).max(1);
     let h = period / sub as f64;
-    let t_end = samples[samples.len() - 1].t;
+    let t_end = reference.end();
     // Ticks inside the reference only: a tick past its end would track a frozen reference.
     let ticks = (t_end / period + 1e-9).floor() as usize;
     let mut sim = Simulation::<N, 0>::new(Settings { h, ..settings });
-    let first = &samples[0];
+    let first = gpme::runtime::control::Reference::at(&reference, reference.start());
     let mut s = State { t: 0.0, q: first.q, qd: first.qd, z: [0.0; N] };
     let mut rng = Rng::new(o.seed);
-    let reference = Sampled::new(samples).map_err(|e| ToolError(format!("the reference run: {e}")))?;
     let mut out = Vec::with_capacity(ticks + 1);
     for k in 0..=ticks {
         let t = k as f64 * period;

@@ -54,6 +54,8 @@ pub struct Plan {
     /// `t_end - T` of the data file, for a grid over `T` without `settings.t_end`.
     duration_margin: Option<f64>,
     pub layout: Layout,
+    /// The coordinates whose vibration each row reports.
+    vibration: Vec<String>,
     /// `--save-runs`: each case's CSV is written here as it ends.
     pub save_runs: Option<PathBuf>,
 }
@@ -139,6 +141,7 @@ impl Plan {
             duration_margin: None,
             layout: Layout { model: spec.model.clone(), axes: spec.axes.clone(), columns: vec![], limits: vec![] },
             save_runs: None,
+            vibration: vec![],
             spec,
         };
         let last = plan.spec.cases() - 1;
@@ -155,6 +158,7 @@ impl Plan {
         plan.duration_margin = facts.duration_margin;
         plan.layout.columns = columns(&plan.layout.axes, &facts, &limits);
         plan.layout.limits = limit_lines(&facts, &limits);
+        plan.vibration = facts.vibration;
         Ok(plan)
     }
 
@@ -241,7 +245,7 @@ impl Plan {
         for p in &c.feasibility.points {
             row.extend([p.max_speed, p.max_acceleration, p.max_jerk].map(num));
         }
-        for name in &self.vibration_names() {
+        for name in &self.vibration {
             let v = c.vibration.iter().find(|v| &v.coordinate == name);
             row.extend([
                 opt(v.map(|v| v.amplitude)),
@@ -254,13 +258,6 @@ impl Plan {
         row.push(c.max_friction_iterations.to_string());
         row.push(opt(tr.t.last().copied()));
         row.push(tr.stopped.clone().unwrap_or_default());
-    }
-
-    fn vibration_names(&self) -> Vec<String> {
-        let prefix = "vibration_";
-        let suffix = "_amplitude";
-        let cols = &self.layout.columns;
-        cols.iter().filter_map(|c| c.name.strip_prefix(prefix)?.strip_suffix(suffix).map(str::to_string)).collect()
     }
 }
 
