@@ -18,3 +18,17 @@ snap!(paper_4link_equations, paper_4link);
 snap!(puma560_equations, puma560);
 snap!(planar_2r_equations, planar_2r);
 snap!(panda_equations, panda);
+
+fn ops(info: &gpme::runtime::ModelInfo, function: &str) -> usize {
+    info.ops.iter().find(|(name, _)| *name == function).map(|(_, o)| o.total()).unwrap_or(usize::MAX)
+}
+
+/// The operation budgets of the speed issue (the snapshots pin the exact counts; this says which
+/// of them are goals): sharing of products and sums in the schedule, and points by recursion.
+#[test]
+fn operation_counts_stay_within_their_budgets() {
+    assert!(ops(&gpme_models::paper_4link::INFO, "terms") <= 380);
+    assert!(ops(&gpme_models::panda::INFO, "point_flange") <= 700);
+    // The goal for the Puma's M, h and g is 600; today's 740 is held so that it does not grow.
+    assert!(ops(&gpme_models::puma560::INFO, "terms") <= 740);
+}

@@ -14,7 +14,8 @@ impl Program {
             match op {
                 Op::SinCos(x) => {
                     let x = self.text_operand(a, *x, false);
-                    let _ = writeln!(s, "s{k} = sin({x}); c{k} = cos({x})");
+                    let (sn, cn) = self.sin_cos_names(k);
+                    let _ = writeln!(s, "{sn} = sin({x}); {cn} = cos({x})");
                 }
                 op => {
                     let _ = writeln!(s, "x{k} = {}", self.text_op(a, op, false));
@@ -34,7 +35,8 @@ impl Program {
             match op {
                 Op::SinCos(x) => {
                     let x = self.text_operand(a, *x, true);
-                    let _ = writeln!(s, "s_{{{k}}} &= \\sin {x}, \\quad c_{{{k}}} = \\cos {x} \\\\");
+                    let (sn, cn) = self.sin_cos_names(k);
+                    let _ = writeln!(s, "{} &= \\sin {x}, \\quad {} = \\cos {x} \\\\", tex_var(&sn), tex_var(&cn));
                 }
                 op => {
                     let _ = writeln!(s, "x_{{{k}}} &= {} \\\\", self.text_op(a, op, true));
@@ -48,8 +50,8 @@ impl Program {
     }
 
     fn text_operand(&self, a: &Arena, id: Id, tex: bool) -> String {
-        match a.node(id) {
-            Node::Num(n) => {
+        match crate::schedule::leaf(a, id) {
+            Some(Node::Num(n)) => {
                 if tex {
                     match n {
                         Num::Rat(p, 1) => p.to_string(),
@@ -61,7 +63,7 @@ impl Program {
                     n.to_string()
                 }
             }
-            Node::Sym(s) => {
+            Some(Node::Sym(s)) => {
                 let name = &a.sym_info(*s).0;
                 if tex {
                     latex_name(name)
@@ -72,7 +74,7 @@ impl Program {
             _ => {
                 let v = self.var_name(id);
                 if tex {
-                    format!("{}_{{{}}}", &v[..1], &v[1..])
+                    tex_var(&v)
                 } else {
                     v
                 }
@@ -152,6 +154,16 @@ impl Program {
     }
 }
 
+/// A statement variable in LaTeX: `x12` -> `x_{12}`, `s2` -> `s_{2}`, `sx7` -> `\tilde{s}_{7}`.
+fn tex_var(v: &str) -> String {
+    let split = v.find(|c: char| c.is_ascii_digit()).unwrap_or(v.len());
+    let (stem, k) = v.split_at(split);
+    match stem.strip_suffix('x').filter(|s| !s.is_empty()) {
+        Some(f) => format!("\\tilde{{{f}}}_{{{k}}}"),
+        None => format!("{stem}_{{{k}}}"),
+    }
+}
+
 const GREEK: [&str; 18] = [
     "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "lambda", "mu", "nu", "xi", "pi", "rho",
     "sigma", "tau", "phi", "psi",
@@ -201,5 +213,8 @@ mod tests {
         assert_eq!(latex_name("psi1_dot"), "\\dot{\\psi}_{1}");
         assert_eq!(latex_name("z_a"), "z_{a}");
         assert_eq!(latex_name("q3"), "q_{3}");
+        assert_eq!(tex_var("x12"), "x_{12}");
+        assert_eq!(tex_var("c2"), "c_{2}");
+        assert_eq!(tex_var("sx7"), "\\tilde{s}_{7}");
     }
 }

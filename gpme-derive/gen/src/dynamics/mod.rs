@@ -2,7 +2,7 @@
 //!
 //! The paper *defines* M, h and g by trace formulas (`m_ij = sum_l tr{T_i H T_j'}`); expanded
 //! symbolically and CSE'd, the Puma 560's come to about 4000 operations (SymEngine, as measured
-//! when the generator issue was written), against 864 here for M, h and g in one pass.
+//! when the generator issue was written), against 740 here for M, h and g in one pass.
 //! So, as SYMORO does, the recursions themselves are evaluated on symbols: Newton-Euler (in the
 //! joint frames of [`crate::chain`]) gives h with `qdd = 0, g = 0`, the gravity terms with
 //! `qd = qdd = 0`, and the joint wrenches; M comes from the composite-rigid-body algorithm or from
@@ -194,17 +194,28 @@ pub fn derive(model: &Model) -> Equations {
             chain::lower(&mut a, &env, &p.position[2]),
         ];
         let position = chain::point_world(&mut a, &chain, &world, p.link, r);
-        let (jacobian, drift) = jacobian_and_drift(&mut a, &mut differ, &syms, &position);
+        let link = p.link.index();
+        let in_joint = match chain.links.get(link) {
+            Some(l) => l.post.apply(&mut a, r),
+            None => r,
+        };
+        let (jacobian, drift) = jacobian_and_drift(&mut a, &chain, &frames, &world, &syms, link, in_joint, &position);
         points.push(PointExpr { position, jacobian, drift });
     }
 
-    // A validated model has at least one link.
-    let origin = match transforms.last() {
-        Some(t) => t.p,
-        None => v_zero(&mut a),
+    // The origin of the last D-H frame, a point of the last link (a validated model has one).
+    let tip_origin = match (transforms.last(), chain.links.last()) {
+        (Some(t), Some(l)) => {
+            let (origin, in_joint) = (t.p, l.post.p);
+            let (jacobian, drift) =
+                jacobian_and_drift(&mut a, &chain, &frames, &world, &syms, n - 1, in_joint, &origin);
+            PointExpr { position: origin, jacobian, drift }
+        }
+        _ => {
+            let z = v_zero(&mut a);
+            PointExpr { position: z, jacobian: vec![z; n], drift: z }
+        }
     };
-    let (jacobian, drift) = jacobian_and_drift(&mut a, &mut differ, &syms, &origin);
-    let tip_origin = PointExpr { position: origin, jacobian, drift };
 
     let (phi, arows, phi_t, b) = constraint_terms(&mut a, &mut differ, model, &syms, &points);
     Equations {

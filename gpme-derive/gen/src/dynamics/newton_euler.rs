@@ -14,22 +14,30 @@ pub struct WrenchExpr {
     pub moment: V3,
 }
 
-/// Newton-Euler in joint frames. `qd`/`qdd` may be zero nodes; `g` is the gravity vector.
-pub(super) fn newton_euler(
+/// The motion of one link in its joint frame `J_i`: angular velocity, angular acceleration and
+/// the acceleration of the frame's origin.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct LinkMotion {
+    pub w: V3,
+    pub wd: V3,
+    pub acc: V3,
+}
+
+/// The forward recursion of Newton-Euler: every link's motion in its joint frame, with the base
+/// accelerating at `-g` so that gravity comes in as an acceleration.
+pub(super) fn link_motions(
     a: &mut Arena,
     chain: &Chain,
     frames: &[Frame],
     qd: &[Id],
     qdd: &[Id],
     g: V3,
-) -> (Vec<Id>, Vec<WrenchExpr>) {
-    let n = chain.links.len();
+) -> Vec<LinkMotion> {
     let z = a.zero();
     let mut w = v_zero(a);
     let mut wd = v_zero(a);
     let mut acc = [a.neg(g[0]), a.neg(g[1]), a.neg(g[2])];
-    let mut big_f = Vec::new();
-    let mut big_n = Vec::new();
+    let mut out = Vec::with_capacity(chain.links.len());
     for (i, l) in chain.links.iter().enumerate() {
         let x = &frames[i];
         let (dq, ddq) = (qd[l.coord.index()], qdd[l.coord.index()]);
@@ -58,6 +66,26 @@ pub(super) fn newton_euler(
             }
         }
         acc = a_i;
+        out.push(LinkMotion { w, wd, acc });
+    }
+    out
+}
+
+/// Newton-Euler in joint frames. `qd`/`qdd` may be zero nodes; `g` is the gravity vector.
+pub(super) fn newton_euler(
+    a: &mut Arena,
+    chain: &Chain,
+    frames: &[Frame],
+    qd: &[Id],
+    qdd: &[Id],
+    g: V3,
+) -> (Vec<Id>, Vec<WrenchExpr>) {
+    let n = chain.links.len();
+    let z = a.zero();
+    let mut big_f = Vec::new();
+    let mut big_n = Vec::new();
+    for (l, m) in chain.links.iter().zip(link_motions(a, chain, frames, qd, qdd, g)) {
+        let LinkMotion { w, wd, acc } = m;
         let t1 = cross(a, wd, l.com);
         let wc = cross(a, w, l.com);
         let t2 = cross(a, w, wc);

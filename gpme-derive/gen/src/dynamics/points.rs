@@ -1,9 +1,10 @@
 //! Point kinematics: world position, Jacobian `C` and drift `d` (eq. 10).
 
-use crate::chain::Symbols;
-use crate::diff::Differ;
+use super::newton_euler::{link_motions, LinkMotion};
+use crate::chain::{Chain, Symbols};
 use crate::expr::{Arena, Id};
-use crate::linalg::{v_zero, V3};
+use crate::linalg::{cross, mat_vec, v_add, v_zero, Frame, V3};
+use crate::model::JointKind;
 
 #[derive(Debug, Clone)]
 pub struct PointExpr {
@@ -14,24 +15,53 @@ pub struct PointExpr {
     pub drift: V3,
 }
 
-/// C = dp/dq and d = sum_i d(C qd)/dq_i qd_i (eq. 10).
-pub(super) fn jacobian_and_drift(a: &mut Arena, differ: &mut Differ, syms: &Symbols, p: &V3) -> (Vec<[Id; 3]>, V3) {
-    let jac: Vec<[Id; 3]> =
-        syms.q.iter().map(|&q| [differ.diff(a, p[0], q), differ.diff(a, p[1], q), differ.diff(a, p[2], q)]).collect();
-    let mut drift = v_zero(a);
-    for k in 0..3 {
-        let terms: Vec<Id> = jac.iter().zip(&syms.qd).map(|(c, &qd)| a.mul2(c[k], qd)).collect();
-        let cqd = a.add(&terms);
-        let dterms: Vec<Id> = syms
-            .q
-            .iter()
-            .zip(&syms.qd)
-            .map(|(&q, &qd)| {
-                let d = differ.diff(a, cqd, q);
-                a.mul2(d, qd)
-            })
-            .collect();
-        drift[k] = a.add(&dterms);
+/// C and d of a point fixed in link `link` at `r` (in `J_link` coordinates), whose world position
+/// is `p`, by the recursions rather than by differentiating `p`: C's column of a revolute joint
+/// `i` is `z_i x (p - o_i)` and of a prismatic one `z_i` (`z_i`, `o_i` the axis and origin of
+/// `J_i` in the world), and `d`, the point's acceleration when `qdd = 0`, comes from the forward
+/// recursion of Newton-Euler (`a_l + wd_l x r + w_l x (w_l x r)` in `J_l`, turned into the world).
+/// Against differentiating `p` twice: the Panda's flange 427 operations instead of 1 391, the
+/// paper's `terms` 296 instead of 376 (the drift shares the recursion of h); a Puma wrist point
+/// alone costs more (247 against 148), but its `terms` fewer (974 against 995), so there is no
+/// per-point choice.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn jacobian_and_drift(
+    a: &mut Arena,
+    chain: &Chain,
+    frames: &[Frame],
+    world: &[Frame],
+    syms: &Symbols,
+    link: usize,
+    r: V3,
+    p: &V3,
+) -> (Vec<[Id; 3]>, V3) {
+    let z = a.zero();
+    let mut columns: Vec<Vec<Id>> = vec![Vec::new(); syms.q.len() * 3];
+    for (i, l) in chain.links.iter().enumerate().take(link + 1) {
+        let axis = [world[i].r[0][2], world[i].r[1][2], world[i].r[2][2]];
+        let col = match l.kind {
+            JointKind::Revolute => {
+                let o = world[i].p;
+                let arm = [a.sub(p[0], o[0]), a.sub(p[1], o[1]), a.sub(p[2], o[2])];
+                cross(a, axis, arm)
+            }
+            JointKind::Prismatic => axis,
+        };
+        for k in 0..3 {
+            columns[l.coord.index() * 3 + k].push(col[k]);
+        }
     }
-    (jac, drift)
+    let jac: Vec<[Id; 3]> = (0..syms.q.len()).map(|c| std::array::from_fn(|k| a.add(&columns[c * 3 + k]))).collect();
+    let zeros = vec![z; syms.q.len()];
+    let g0 = v_zero(a);
+    let Some(&LinkMotion { w, wd, acc }) = link_motions(a, chain, frames, &syms.qd, &zeros, g0).get(link) else {
+        return (jac, v_zero(a));
+    };
+    let Some(to_world) = world.get(link) else { return (jac, v_zero(a)) };
+    let t1 = cross(a, wd, r);
+    let wr = cross(a, w, r);
+    let t2 = cross(a, w, wr);
+    let s = v_add(a, acc, t1);
+    let local = v_add(a, s, t2);
+    (jac, mat_vec(a, &to_world.r, local))
 }

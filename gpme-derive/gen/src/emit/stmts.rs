@@ -13,7 +13,8 @@ impl Program {
         for (k, (_, op)) in self.stmts.iter().enumerate() {
             let stmt = match op {
                 Op::SinCos(x) => {
-                    let (s, c) = (format_ident!("s{}", k), format_ident!("c{}", k));
+                    let (s, c) = self.sin_cos_names(k);
+                    let (s, c) = (format_ident!("{}", s), format_ident!("{}", c));
                     let x = self.rust_operand(a, *x, sym);
                     quote! { let (#s, #c) = ::gpme::runtime::math::sin_cos(#x); }
                 }
@@ -30,12 +31,12 @@ impl Program {
 
     /// The Rust expression of an output or operand: a literal, a symbol or a statement variable.
     pub fn rust_operand(&self, a: &Arena, id: Id, sym: &dyn Fn(&SymKind) -> TokenStream) -> TokenStream {
-        match a.node(id) {
-            Node::Num(n) => {
+        match crate::schedule::leaf(a, id) {
+            Some(Node::Num(n)) => {
                 let lit = Literal::f64_suffixed(n.to_f64());
                 quote! { #lit }
             }
-            Node::Sym(s) => sym(&a.sym_info(*s).1),
+            Some(Node::Sym(s)) => sym(&a.sym_info(*s).1),
             _ => {
                 let v = format_ident!("{}", self.var_name(id));
                 quote! { #v }

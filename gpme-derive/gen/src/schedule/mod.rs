@@ -6,9 +6,11 @@
 //! straight-line program is rendered as Rust tokens ([`crate::emit`]) and as text and LaTeX
 //! ([`crate::render`]), and its operations are counted from the same statements.
 
-use crate::expr::{reachable, Arena, Func, Id, Node};
+use crate::expr::{reachable, Arena, Func, Id, Node, SymKind};
 use crate::num::Num;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
+
+mod share;
 
 /// Operation counts of a straight-line program. Negation is free (it folds into the add that
 /// uses it), `sin_cos` of one argument counts as two calls.
@@ -63,7 +65,15 @@ pub struct Program {
     slot: HashMap<Id, usize>,
     /// Nodes that are the cosine half of a `SinCos` statement.
     cos_half: HashMap<Id, usize>,
+    /// `SinCos` statements whose angle is a joint coordinate, with its number from 1.
+    joint_angle: HashMap<usize, usize>,
     pub roots: Vec<Id>,
+}
+
+/// The node of a leaf (a number or a symbol, emitted inline); `None` for a computed node,
+/// including the products sharing adds past the arena.
+pub(crate) fn leaf(a: &Arena, id: Id) -> Option<&Node> {
+    (id.index() < a.len()).then(|| a.node(id)).filter(|n| matches!(n, Node::Num(_) | Node::Sym(_)))
 }
 
 fn sum_term(a: &Arena, t: Id) -> (bool, Id) {
@@ -106,6 +116,68 @@ fn op_of(a: &Arena, id: Id) -> Option<Op> {
     })
 }
 
+/// A sum's term that is a product of one factor and a sign alone (`-x`, which sharing leaves
+/// where `-x*y` and `x*y` met) takes the sign itself and reads the factor.
+fn fold_negations(ops: &mut HashMap<Id, Op>) {
+    let negation = |op: Option<&Op>| match op {
+        Some(Op::Prod { negative: true, coef: None, num, den })
+            if den.is_empty() && num.len() == 1 && num[0].1 == 1 =>
+        {
+            Some(num[0].0)
+        }
+        _ => None,
+    };
+    let sums: Vec<Id> = ops.iter().filter(|(_, op)| matches!(op, Op::Sum(_))).map(|(id, _)| *id).collect();
+    for s in sums {
+        let Some(Op::Sum(ts)) = ops.get(&s) else { continue };
+        let folded: Vec<(bool, Id)> =
+            ts.iter().map(|&(neg, t)| negation(ops.get(&t)).map_or((neg, t), |x| (!neg, x))).collect();
+        ops.insert(s, Op::Sum(folded));
+    }
+}
+
+/// `ids` reordered so that every node comes after the nodes it reads (depth first, operands in
+/// the order of `ids`), otherwise as given.
+fn operands_first(ops: &HashMap<Id, Op>, ids: &[Id]) -> Vec<Id> {
+    let rank: HashMap<Id, usize> = ids.iter().enumerate().map(|(k, id)| (*id, k)).collect();
+    let mut done: HashSet<Id> = HashSet::new();
+    let mut out = Vec::with_capacity(ids.len());
+    for &root in ids {
+        // An explicit stack: (node, whether its operands are already pushed).
+        let mut stack = vec![(root, false)];
+        while let Some((id, expanded)) = stack.pop() {
+            if done.contains(&id) {
+                continue;
+            }
+            if expanded {
+                done.insert(id);
+                out.push(id);
+                continue;
+            }
+            stack.push((id, true));
+            let mut kids: Vec<Id> = ops.get(&id).map(operands).unwrap_or_default();
+            kids.retain(|c| rank.contains_key(c) && !done.contains(c));
+            kids.sort_by_key(|c| std::cmp::Reverse(rank[c]));
+            stack.extend(kids.into_iter().map(|c| (c, false)));
+        }
+    }
+    out
+}
+
+/// The scheduled nodes the roots read, through the operands of `ops`.
+fn reachable_ops(ops: &HashMap<Id, Op>, roots: &[Id]) -> Vec<Id> {
+    let mut seen: HashSet<Id> = HashSet::new();
+    let mut stack: Vec<Id> = roots.to_vec();
+    while let Some(id) = stack.pop() {
+        if let Some(op) = ops.get(&id) {
+            if seen.insert(id) {
+                stack.extend(operands(op));
+            }
+        }
+    }
+    seen.into_iter().collect()
+}
+
 fn operands(op: &Op) -> Vec<Id> {
     match op {
         Op::Sum(ts) => ts.iter().map(|t| t.1).collect(),
@@ -136,11 +208,30 @@ impl Program {
                 ops.insert(id, op);
             }
         }
+        // Products regrouped so that common factors are multiplied once; the pairs it adds get
+        // ids past the arena and sort right after their last operand, so that the order stays
+        // the arena's topological order.
+        let mut made = share::products(&mut ops, a.len());
+        let sums = share::sums(&mut ops, a.len() + made.len());
+        made.extend(sums);
+        let mut key: HashMap<Id, (usize, usize)> = HashMap::new();
+        let key_of = |key: &HashMap<Id, (usize, usize)>, id: Id| key.get(&id).copied().unwrap_or((id.index(), 0));
+        for (p, op) in &made {
+            let (major, minor) = operands(op).into_iter().map(|c| key_of(&key, c)).max().unwrap_or((0, 0));
+            key.insert(*p, (major, minor + 1));
+        }
+        ops.extend(made);
+        fold_negations(&mut ops);
+        let mut by_key: Vec<Id> = reachable_ops(&ops, roots);
+        by_key.sort_by_key(|&id| (key_of(&key, id), id));
+        // A product or sum may now read a node that sharing found later in the arena (`3*x*y*z`
+        // reads `x*y*z`), so the order is the key order with every operand moved before its reader.
+        let order = operands_first(&ops, &by_key);
+
         let mut stmts = Vec::new();
         let mut slot = HashMap::new();
         let mut cos_half = HashMap::new();
-        for i in 0..live.len() {
-            let id = Id::from_index(i);
+        for id in order {
             let Some(op) = ops.remove(&id) else { continue };
             if slot.contains_key(&id) {
                 continue;
@@ -167,7 +258,21 @@ impl Program {
             slot.insert(id, stmts.len());
             stmts.push((id, op));
         }
-        Program { stmts, slot, cos_half, roots: roots.to_vec() }
+        let joint_angle = stmts
+            .iter()
+            .enumerate()
+            .filter_map(|(k, (_, op))| match op {
+                Op::SinCos(x) => match leaf(a, *x) {
+                    Some(Node::Sym(s)) => match a.sym_info(*s).1 {
+                        SymKind::Coord(i) => Some((k, i + 1)),
+                        _ => None,
+                    },
+                    _ => None,
+                },
+                _ => None,
+            })
+            .collect();
+        Program { stmts, slot, cos_half, joint_angle, roots: roots.to_vec() }
     }
 
     /// Counts the operations of the program.
@@ -194,15 +299,17 @@ impl Program {
     pub fn eval(&self, a: &Arena, binding: &dyn crate::expr::Binding) -> Result<Vec<f64>, String> {
         let mut vals: Vec<(f64, f64)> = Vec::with_capacity(self.stmts.len());
         let operand = |vals: &Vec<(f64, f64)>, id: Id| -> Result<f64, String> {
-            match a.node(id) {
-                Node::Num(n) => Ok(n.to_f64()),
-                Node::Sym(s) => {
+            match leaf(a, id) {
+                Some(Node::Num(n)) => Ok(n.to_f64()),
+                Some(Node::Sym(s)) => {
                     let (name, kind) = a.sym_info(*s);
                     binding.value(name, kind).ok_or_else(|| format!("no value for `{name}`"))
                 }
                 _ => {
                     let k = self.slot[&id];
-                    Ok(if self.cos_half.get(&id) == Some(&k) { vals[k].1 } else { vals[k].0 })
+                    let v =
+                        vals.get(k).ok_or_else(|| format!("statement {} reads statement {k} before it", vals.len()))?;
+                    Ok(if self.cos_half.get(&id) == Some(&k) { v.1 } else { v.0 })
                 }
             }
         };
@@ -249,12 +356,24 @@ impl Program {
 
     pub(crate) fn var_name(&self, id: Id) -> String {
         let k = self.slot[&id];
-        if self.cos_half.get(&id) == Some(&k) {
-            format!("c{k}")
-        } else if matches!(self.stmts[k].1, Op::SinCos(_)) {
-            format!("s{k}")
+        if matches!(self.stmts[k].1, Op::SinCos(_)) {
+            let (s, c) = self.sin_cos_names(k);
+            if self.cos_half.get(&id) == Some(&k) {
+                c
+            } else {
+                s
+            }
         } else {
             format!("x{k}")
+        }
+    }
+
+    /// The names of statement `k`'s sine and cosine: `s2`, `c2` for joint coordinate 2 (as the
+    /// robotics texts write them), `sx{k}`, `cx{k}` for any other angle.
+    pub(crate) fn sin_cos_names(&self, k: usize) -> (String, String) {
+        match self.joint_angle.get(&k) {
+            Some(j) => (format!("s{j}"), format!("c{j}")),
+            None => (format!("sx{k}"), format!("cx{k}")),
         }
     }
 }
@@ -275,11 +394,29 @@ mod tests {
         let r1 = a.add(&[sc, two]);
         let r2 = a.mul(&[sc, s]);
         let p = Program::new(&a, &[r1, r2]);
-        // sin_cos, s*c, s*c + 2, s^2*c
+        // sin_cos, s*c, s*c + 2, s^2*c read as (s*c)*s
         assert_eq!(p.len(), 4);
         let o = p.ops();
         assert_eq!(o.calls, 2);
         assert_eq!(o.adds, 1);
-        assert_eq!(o.muls, 1 + 2);
+        assert_eq!(o.muls, 1 + 1);
+    }
+
+    #[test]
+    fn a_shared_part_found_later_in_the_arena_is_computed_first() {
+        let mut a = Arena::new();
+        let [x, y, z] = [0, 1, 2].map(|i| a.sym(&format!("q{i}"), SymKind::Coord(i)));
+        let three = a.int(3);
+        let scaled = a.mul(&[three, x, y, z]);
+        let plain = a.mul(&[x, y, z]);
+        assert!(plain > scaled, "the test needs x*y*z to come after 3*x*y*z in the arena");
+        let p = Program::new(&a, &[scaled, plain]);
+        // x*y, (x*y)*z, 3*(x*y*z): three multiplications, not 2 + 3.
+        assert_eq!(p.ops().muls, 3);
+        let v = p.eval(&a, &|k: &SymKind| match k {
+            SymKind::Coord(i) => Some([2.0, 5.0, 7.0][*i]),
+            _ => None,
+        });
+        assert_eq!(v, Ok(vec![210.0, 70.0]));
     }
 }

@@ -1,0 +1,314 @@
+//! Product sharing: products that have factors in common compute the common part once.
+//!
+//! The arena keeps products flat and sorted (`c0*c2` and `c0*c2*c3` are two unrelated nodes),
+//! which makes hash-consing canonical but leaves multiplications on the table: two products
+//! that differ only in their coefficient or sign (`-s1*x33`, `s1*x33`) or that contain the same
+//! pair of factors each multiply that pair themselves. This pass turns the scheduled products
+//! into binary chains by repeatedly taking the pair of factors that occurs in the most products
+//! (at least two), computing it once, and putting it in their place (the greedy pairing of
+//! Paar's algorithm for common subexpressions). A pair that is already a scheduled product with
+//! no coefficient is that product, not a new one.
+//!
+//! It only regroups multiplications (`a*b*c` as `(a*b)*c`), so values agree with the flat
+//! program up to the rounding of a reordered product; the property tests compare the emitted
+//! code with the numeric path on random states.
+
+use super::Op;
+use crate::expr::Id;
+use std::collections::{BTreeSet, HashMap};
+
+/// A product's factors, each repeated by its power, sorted: the multiset this pass regroups.
+type Monomial = Vec<Id>;
+
+/// Regroups the products in `ops`, returning the new pair products, whose ids start at `next_id`
+/// (past the arena), in creation order: each one's operands precede it.
+pub(super) fn products(ops: &mut HashMap<Id, Op>, next_id: usize) -> Vec<(Id, Op)> {
+    let mut owners: Vec<Id> =
+        ops.keys().copied().filter(|id| monomial(&ops[id]).is_some_and(|m| m.len() >= 2)).collect();
+    owners.sort();
+    let mut monos: Vec<Monomial> = owners.iter().map(|id| monomial(&ops[id]).unwrap_or_default()).collect();
+    // Products with no coefficient and no sign, by their current factors: a pair that is one of
+    // them is reused rather than computed again.
+    let mut plain: HashMap<Monomial, Id> = HashMap::new();
+    for (k, id) in owners.iter().enumerate() {
+        if is_plain(&ops[id]) {
+            plain.insert(monos[k].clone(), *id);
+        }
+    }
+    let mut made: Vec<(Id, Op)> = Vec::new();
+    while let Some((x, y)) = most_common_pair(&monos) {
+        let pair = vec![x, y];
+        let p = match plain.get(&pair) {
+            Some(&p) => p,
+            None => {
+                let p = Id::from_index(next_id + made.len());
+                made.push((p, prod_of(&pair)));
+                plain.insert(pair.clone(), p);
+                p
+            }
+        };
+        for (k, m) in monos.iter_mut().enumerate() {
+            let old = m.clone();
+            if owners[k] == p || !take_pair(m, x, y) {
+                continue;
+            }
+            m.push(p);
+            m.sort();
+            if plain.get(&old) == Some(&owners[k]) {
+                plain.remove(&old);
+                plain.insert(m.clone(), owners[k]);
+            }
+        }
+    }
+    for (k, id) in owners.iter().enumerate() {
+        if let Some(Op::Prod { num, .. }) = ops.get_mut(id) {
+            *num = runs(&monos[k]);
+        }
+    }
+    made
+}
+
+/// A sum's terms as `(term, negative)`, sorted.
+type Terms = Vec<(Id, bool)>;
+
+/// Regroups the sums in `ops` as [`products`] does the products: the pair of terms in the most
+/// sums, up to a common sign (`a - b` is shared with `b - a` as its negation), is added once.
+pub(super) fn sums(ops: &mut HashMap<Id, Op>, next_id: usize) -> Vec<(Id, Op)> {
+    let mut owners: Vec<Id> =
+        ops.iter().filter(|(_, op)| matches!(op, Op::Sum(ts) if ts.len() >= 3)).map(|(id, _)| *id).collect();
+    owners.sort();
+    let mut terms: Vec<Terms> = owners
+        .iter()
+        .map(|id| match &ops[id] {
+            Op::Sum(ts) => {
+                let mut t: Terms = ts.iter().map(|&(neg, x)| (x, neg)).collect();
+                t.sort();
+                t
+            }
+            _ => Vec::new(),
+        })
+        .collect();
+    // Two-term sums already scheduled, by their terms with the first one positive: a pair that
+    // is one of them (or its negation) is read from it.
+    let mut known: HashMap<(Id, Id, bool), (Id, bool)> = HashMap::new();
+    let mut two_term: Vec<(&Id, &Op)> =
+        ops.iter().filter(|(_, op)| matches!(op, Op::Sum(ts) if ts.len() == 2)).collect();
+    two_term.sort_by_key(|(id, _)| **id);
+    for (id, op) in two_term {
+        if let Op::Sum(ts) = op {
+            if let [(n0, x0), (n1, x1)] = ts[..] {
+                let ((x, nx), (y, ny)) = if x0 <= x1 { ((x0, n0), (x1, n1)) } else { ((x1, n1), (x0, n0)) };
+                known.entry((x, y, nx != ny)).or_insert((*id, nx));
+            }
+        }
+    }
+    let mut made: Vec<(Id, Op)> = Vec::new();
+    loop {
+        let mut counts: HashMap<(Id, Id, bool), usize> = HashMap::new();
+        let mut seen: BTreeSet<(Id, Id, bool)> = BTreeSet::new();
+        for t in terms.iter().filter(|t| t.len() >= 3) {
+            seen.clear();
+            for i in 0..t.len() {
+                for j in i + 1..t.len() {
+                    seen.insert((t[i].0, t[j].0, t[i].1 != t[j].1));
+                }
+            }
+            for &pair in &seen {
+                *counts.entry(pair).or_insert(0) += 1;
+            }
+        }
+        let Some(((x, y, differ), count)) = counts.into_iter().max_by(|(p, c), (q, d)| c.cmp(d).then(q.cmp(p))) else {
+            break;
+        };
+        if count < 2 {
+            break;
+        }
+        // The pair as `x + y` or `x - y`; `negated` when the node read holds `-x - y` or `-x + y`.
+        let (p, negated) = match known.get(&(x, y, differ)) {
+            Some(&found) => found,
+            None => {
+                let p = Id::from_index(next_id + made.len());
+                made.push((p, Op::Sum(vec![(false, x), (differ, y)])));
+                known.insert((x, y, differ), (p, false));
+                (p, false)
+            }
+        };
+        for t in terms.iter_mut().filter(|t| t.len() >= 3) {
+            let Some(i) = t.iter().position(|&(f, _)| f == x) else { continue };
+            let Some(j) = t.iter().position(|&(f, _)| f == y) else { continue };
+            if (t[i].1 != t[j].1) != differ {
+                continue;
+            }
+            let sign = t[i].1 != negated;
+            let (lo, hi) = if i < j { (i, j) } else { (j, i) };
+            t.remove(hi);
+            t.remove(lo);
+            t.push((p, sign));
+            t.sort();
+        }
+    }
+    for (k, id) in owners.iter().enumerate() {
+        // Positive terms first, so that the emitted sum starts without a negation.
+        let mut ts: Vec<(bool, Id)> = terms[k].iter().map(|&(x, neg)| (neg, x)).collect();
+        ts.sort_by_key(|&(neg, x)| (neg, x));
+        ops.insert(*id, Op::Sum(ts));
+    }
+    made
+}
+
+fn monomial(op: &Op) -> Option<Monomial> {
+    match op {
+        Op::Prod { num, den, .. } if den.is_empty() => {
+            let mut m: Monomial = num.iter().flat_map(|&(f, k)| std::iter::repeat_n(f, k.max(0) as usize)).collect();
+            m.sort();
+            Some(m)
+        }
+        _ => None,
+    }
+}
+
+fn is_plain(op: &Op) -> bool {
+    matches!(op, Op::Prod { negative: false, coef: None, den, .. } if den.is_empty())
+}
+
+fn prod_of(m: &[Id]) -> Op {
+    Op::Prod { negative: false, coef: None, num: runs(m), den: vec![] }
+}
+
+/// Sorted factors as `(factor, power)` runs.
+fn runs(m: &[Id]) -> Vec<(Id, i32)> {
+    let mut out: Vec<(Id, i32)> = Vec::new();
+    for &f in m {
+        match out.last_mut() {
+            Some((g, k)) if *g == f => *k += 1,
+            _ => out.push((f, 1)),
+        }
+    }
+    out
+}
+
+/// The pair of factors in the most monomials (a monomial counts once per pair), if in two or
+/// more; ties to the smallest pair so that the output depends only on the program.
+fn most_common_pair(monos: &[Monomial]) -> Option<(Id, Id)> {
+    let mut counts: HashMap<(Id, Id), usize> = HashMap::new();
+    let mut seen: BTreeSet<(Id, Id)> = BTreeSet::new();
+    for m in monos.iter().filter(|m| m.len() >= 2) {
+        seen.clear();
+        for i in 0..m.len() {
+            for j in i + 1..m.len() {
+                seen.insert((m[i], m[j]));
+            }
+        }
+        for &pair in &seen {
+            *counts.entry(pair).or_insert(0) += 1;
+        }
+    }
+    counts.into_iter().filter(|&(_, c)| c >= 2).max_by(|(p, c), (q, d)| c.cmp(d).then(q.cmp(p))).map(|(p, _)| p)
+}
+
+/// Removes one `x` and one `y` from `m` (sorted); false, leaving `m` alone, unless both are in it.
+fn take_pair(m: &mut Monomial, x: Id, y: Id) -> bool {
+    let Some(i) = m.iter().position(|&f| f == x) else { return false };
+    let j = if x == y {
+        i + 1
+    } else {
+        match m.iter().position(|&f| f == y) {
+            Some(j) => j,
+            None => return false,
+        }
+    };
+    if j >= m.len() || m[j] != y {
+        return false;
+    }
+    let (lo, hi) = if i < j { (i, j) } else { (j, i) };
+    m.remove(hi);
+    m.remove(lo);
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn id(i: usize) -> Id {
+        Id::from_index(i)
+    }
+
+    fn prod(negative: bool, coef: Option<i64>, fs: &[usize]) -> Op {
+        Op::Prod {
+            negative,
+            coef: coef.map(crate::num::Num::int),
+            num: runs(&fs.iter().map(|&f| id(f)).collect::<Vec<_>>()),
+            den: vec![],
+        }
+    }
+
+    fn factors(op: &Op) -> Vec<(Id, i32)> {
+        match op {
+            Op::Prod { num, .. } => num.clone(),
+            _ => panic!("not a product"),
+        }
+    }
+
+    #[test]
+    fn a_sub_product_is_computed_once() {
+        // 10 = c0*c2, 11 = c0*c2*c3, 12 = 3*c0*c2*c3: 1 + 2 + 3 muls flat, 1 + 1 + 1 shared.
+        let mut ops = HashMap::from([
+            (id(10), prod(false, None, &[0, 2])),
+            (id(11), prod(false, None, &[0, 2, 3])),
+            (id(12), prod(false, Some(3), &[0, 2, 3])),
+        ]);
+        let made = products(&mut ops, 100);
+        assert!(made.is_empty(), "every pair is an existing product: {made:?}");
+        assert_eq!(factors(&ops[&id(11)]), vec![(id(3), 1), (id(10), 1)]);
+        assert_eq!(factors(&ops[&id(12)]), vec![(id(11), 1)]);
+    }
+
+    #[test]
+    fn products_that_differ_by_sign_share_the_rest() {
+        // -s1*x33 and 2*s1*x33: one new product s1*x33, then a sign and a coefficient.
+        let mut ops = HashMap::from([(id(40), prod(true, None, &[1, 33])), (id(41), prod(false, Some(2), &[1, 33]))]);
+        let made = products(&mut ops, 100);
+        assert_eq!(made.len(), 1);
+        assert_eq!(factors(&made[0].1), vec![(id(1), 1), (id(33), 1)]);
+        assert_eq!(factors(&ops[&id(40)]), vec![(id(100), 1)]);
+        assert_eq!(factors(&ops[&id(41)]), vec![(id(100), 1)]);
+    }
+
+    #[test]
+    fn powers_count_as_repeated_factors() {
+        let mut ops = HashMap::from([(id(20), prod(false, None, &[5, 5, 6])), (id(21), prod(false, None, &[5, 5, 7]))]);
+        let made = products(&mut ops, 100);
+        assert_eq!(made.len(), 1);
+        assert_eq!(factors(&made[0].1), vec![(id(5), 2)]);
+        assert_eq!(factors(&ops[&id(20)]), vec![(id(6), 1), (id(100), 1)]);
+    }
+
+    #[test]
+    fn sums_share_a_pair_of_terms_up_to_its_sign() {
+        // 30 = a + b + c, 31 = -a - b + d, 32 = a + b - e: one new a + b, read three times.
+        let t = |neg: bool, i: usize| (neg, id(i));
+        let mut ops = HashMap::from([
+            (id(30), Op::Sum(vec![t(false, 1), t(false, 2), t(false, 3)])),
+            (id(31), Op::Sum(vec![t(true, 1), t(true, 2), t(false, 4)])),
+            (id(32), Op::Sum(vec![t(false, 1), t(false, 2), t(true, 5)])),
+        ]);
+        let made = sums(&mut ops, 100);
+        assert_eq!(made.len(), 1);
+        assert!(matches!(&made[0].1, Op::Sum(ts) if ts == &vec![t(false, 1), t(false, 2)]));
+        let terms = |i: usize| match &ops[&id(i)] {
+            Op::Sum(ts) => ts.clone(),
+            _ => panic!("not a sum"),
+        };
+        assert_eq!(terms(30), vec![t(false, 3), t(false, 100)]);
+        assert_eq!(terms(31), vec![t(false, 4), t(true, 100)]);
+        assert_eq!(terms(32), vec![t(false, 100), t(true, 5)]);
+    }
+
+    #[test]
+    fn unshared_products_are_left_alone() {
+        let mut ops = HashMap::from([(id(20), prod(false, None, &[1, 2, 3])), (id(21), prod(false, None, &[4, 5]))]);
+        assert!(products(&mut ops, 100).is_empty());
+        assert_eq!(factors(&ops[&id(20)]), vec![(id(1), 1), (id(2), 1), (id(3), 1)]);
+    }
+}
