@@ -106,37 +106,59 @@ pub fn feasibility(tr: &Trajectory) -> Feasibility {
     }
 }
 
-/// In-place radix-2 FFT of `(re, im)`; the length must be a power of two.
-fn fft(re: &mut [f64], im: &mut [f64]) {
-    let n = re.len();
-    let mut j = 0;
-    for i in 1..n {
-        let mut bit = n >> 1;
-        while j & bit != 0 {
-            j ^= bit;
-            bit >>= 1;
-        }
-        j |= bit;
-        if i < j {
-            re.swap(i, j);
-            im.swap(i, j);
-        }
+/// A radix-2 FFT of one power-of-two size, with its twiddle factors `e^(-2 pi i k / n)`
+/// computed once: a short-time spectrum runs hundreds of transforms of one size, and calling
+/// `sin_cos` inside the butterflies was a third of a whole study's instructions.
+#[derive(Debug)]
+pub struct Fft {
+    twiddles: Vec<(f64, f64)>,
+}
+
+impl Fft {
+    /// The plan for transforms of `n` points (`n` a power of two).
+    pub fn new(n: usize) -> Fft {
+        let ang = -2.0 * std::f64::consts::PI / n as f64;
+        Fft { twiddles: (0..n / 2).map(|k| (ang * k as f64).sin_cos()).collect() }
     }
-    let mut len = 2;
-    while len <= n {
-        let ang = -2.0 * std::f64::consts::PI / len as f64;
-        for start in (0..n).step_by(len) {
-            for k in 0..len / 2 {
-                let (s, c) = (ang * k as f64).sin_cos();
-                let (a, b) = (start + k, start + k + len / 2);
-                let (xr, xi) = (re[b] * c - im[b] * s, re[b] * s + im[b] * c);
-                re[b] = re[a] - xr;
-                im[b] = im[a] - xi;
-                re[a] += xr;
-                im[a] += xi;
+
+    /// The number of points.
+    pub fn size(&self) -> usize {
+        2 * self.twiddles.len()
+    }
+
+    /// In place on `(re, im)`, each [`Fft::size`] long.
+    fn run(&self, re: &mut [f64], im: &mut [f64]) {
+        let n = self.size();
+        debug_assert!(re.len() == n && im.len() == n);
+        let mut j = 0;
+        for i in 1..n {
+            let mut bit = n >> 1;
+            while j & bit != 0 {
+                j ^= bit;
+                bit >>= 1;
+            }
+            j |= bit;
+            if i < j {
+                re.swap(i, j);
+                im.swap(i, j);
             }
         }
-        len <<= 1;
+        let mut len = 2;
+        while len <= n {
+            let stride = n / len;
+            for start in (0..n).step_by(len) {
+                for k in 0..len / 2 {
+                    let (s, c) = self.twiddles[k * stride];
+                    let (a, b) = (start + k, start + k + len / 2);
+                    let (xr, xi) = (re[b] * c - im[b] * s, re[b] * s + im[b] * c);
+                    re[b] = re[a] - xr;
+                    im[b] = im[a] - xi;
+                    re[a] += xr;
+                    im[a] += xi;
+                }
+            }
+            len <<= 1;
+        }
     }
 }
 
@@ -149,11 +171,16 @@ pub fn spectrum(x: &[f64], dt: f64) -> (Vec<f64>, Vec<f64>) {
 /// [`spectrum`] zero-padded to `size` (rounded up to a power of two, at least the length):
 /// finer bins, the same resolution.
 pub fn spectrum_padded(x: &[f64], dt: f64, size: usize) -> (Vec<f64>, Vec<f64>) {
+    spectrum_with(&Fft::new(size.max(x.len()).next_power_of_two()), x, dt)
+}
+
+/// [`spectrum`] zero-padded to the size of `fft`, which must be at least the length of `x`.
+pub fn spectrum_with(fft: &Fft, x: &[f64], dt: f64) -> (Vec<f64>, Vec<f64>) {
     let n = x.len();
-    if n < 4 {
+    if n < 4 || fft.size() < n {
         return (vec![], vec![]);
     }
-    let size = size.max(n).next_power_of_two();
+    let size = fft.size();
     let mut re = vec![0.0; size];
     let mut im = vec![0.0; size];
     let mut wsum = 0.0;
@@ -162,7 +189,7 @@ pub fn spectrum_padded(x: &[f64], dt: f64, size: usize) -> (Vec<f64>, Vec<f64>) 
         re[i] = v * w;
         wsum += w;
     }
-    fft(&mut re, &mut im);
+    fft.run(&mut re, &mut im);
     let bins = size / 2;
     let freq = (0..bins).map(|k| k as f64 / (size as f64 * dt)).collect();
     let amp = (0..bins).map(|k| 2.0 * (re[k] * re[k] + im[k] * im[k]).sqrt() / wsum).collect();
@@ -394,6 +421,35 @@ mod tests {
         assert!(f > 625.0 && f < 781.25, "{f}");
         // Too few cycles in the window.
         assert_eq!(spectral_peak(&freq, &[1.0, 0.2, 0.5, 0.3], 10.0, 0.003), None);
+    }
+
+    #[test]
+    fn the_fft_is_the_discrete_fourier_transform() {
+        let n = 64;
+        let x: Vec<f64> = (0..n).map(|i| (0.37 * i as f64).sin() + 0.1 * (i % 7) as f64).collect();
+        let (mut re, mut im) = (x.clone(), vec![0.0; n]);
+        Fft::new(n).run(&mut re, &mut im);
+        for k in 0..n {
+            let (mut dr, mut di) = (0.0, 0.0);
+            for (i, v) in x.iter().enumerate() {
+                let a = -2.0 * std::f64::consts::PI * (k * i) as f64 / n as f64;
+                dr += v * a.cos();
+                di += v * a.sin();
+            }
+            assert!(
+                (re[k] - dr).abs() < 1e-12 && (im[k] - di).abs() < 1e-12,
+                "bin {k}: {} {} vs {dr} {di}",
+                re[k],
+                im[k]
+            );
+        }
+        // A sine of amplitude 2 on a bin: its single-sided amplitude is 2 (Hann-corrected).
+        let x: Vec<f64> =
+            (0..1024).map(|i| 2.0 * (2.0 * std::f64::consts::PI * 50.0 * i as f64 / 1024.0).sin()).collect();
+        let (f, a) = spectrum(&x, 1.0 / 1024.0);
+        let k = (0..a.len()).max_by(|&i, &j| a[i].total_cmp(&a[j])).unwrap();
+        assert_eq!(f[k], 50.0);
+        assert!((a[k] - 2.0).abs() < 0.01, "{}", a[k]);
     }
 
     #[test]

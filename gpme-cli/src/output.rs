@@ -104,12 +104,15 @@ pub fn csv(tr: &Trajectory, revolute: &[bool]) -> String {
     let mut s = String::with_capacity(tr.len() * cols.len() * 14);
     s.push_str(&cols.iter().map(|c| c.0.as_str()).collect::<Vec<_>>().join(","));
     s.push('\n');
+    // Shortest round-trip digits by Ryu: a whole study writes a million numbers, and `{:e}`
+    // through `format!` was about 40 % of its instructions.
+    let mut digits = ryu::Buffer::new();
     for i in 0..tr.len() {
         for (k, c) in cols.iter().enumerate() {
             if k > 0 {
                 s.push(',');
             }
-            s.push_str(&format!("{:e}", c.2[i]));
+            s.push_str(digits.format(c.2[i]));
         }
         s.push('\n');
     }

@@ -4,5 +4,6 @@
 /// Declares a manipulator and generates its reference dynamics. See the `gpme` crate docs.
 #[proc_macro]
 pub fn gpme_model(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
-    gpme_gen::expand(input.into()).into()
+    let options = gpme_gen::emit::Options { equations: cfg!(feature = "equations") };
+    gpme_gen::expand_with(input.into(), options).into()
 }

@@ -78,7 +78,8 @@ pub struct ModelInfo {
     pub mass_algorithm: &'static str,
     /// Operation counts per generated function.
     pub ops: &'static [(&'static str, OpCounts)],
-    /// The generated equations as text, one assignment per line, function by function.
+    /// The generated equations as text, one assignment per line, function by function; empty
+    /// when the facade's `equations` feature is off.
     pub equations: &'static str,
     /// The same as LaTeX `aligned` blocks.
     pub equations_latex: &'static str,

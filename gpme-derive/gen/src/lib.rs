@@ -39,10 +39,15 @@ pub fn parse(input: TokenStream) -> syn::Result<model::Model> {
 
 /// The whole pipeline: declaration tokens to the generated module, or compile errors.
 pub fn expand(input: TokenStream) -> TokenStream {
+    expand_with(input, emit::Options::default())
+}
+
+/// [`expand`] with the given [`emit::Options`].
+pub fn expand_with(input: TokenStream, options: emit::Options) -> TokenStream {
     match parse(input.clone()) {
         Ok(model) => {
             let eq = dynamics::derive(&model);
-            emit::generate(&model, &eq)
+            emit::generate(&model, &eq, options)
         }
         Err(e) => {
             let mut out = e.to_compile_error();

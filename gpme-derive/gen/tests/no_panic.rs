@@ -327,3 +327,18 @@ fn expansion_is_deterministic() {
         assert!(first == second, "{name}: two expansions differ");
     }
 }
+
+/// Without the equations (`Options { equations: false }`, the facade's `equations` feature off),
+/// the expansion carries no equation text, and the functions are the same.
+#[test]
+fn equations_can_be_left_out() {
+    for (name, ts) in seeds() {
+        let with = gpme_gen::expand(ts.clone()).to_string();
+        let without = gpme_gen::expand_with(ts, gpme_gen::emit::Options { equations: false }).to_string();
+        assert!(with.contains("## terms"), "{name}: the default expansion carries the equations");
+        assert!(!without.contains("## terms") && !without.contains("aligned"), "{name}: equations left in");
+        assert!(without.contains("equations : \"\""), "{name}: INFO.equations is not empty");
+        let functions = |s: &str| s[..s.find("pub static INFO").unwrap_or(0)].to_string();
+        assert_eq!(functions(&with), functions(&without), "{name}: the generated functions differ");
+    }
+}

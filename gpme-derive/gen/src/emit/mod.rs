@@ -36,8 +36,9 @@ fn sym_tokens(model: &Model, kind: &SymKind) -> TokenStream {
     }
 }
 
-/// The body of a function: `let`s, then assignments to the outputs.
-fn body(model: &Model, eq: &Equations, f: &Function) -> (TokenStream, Ops, String, String) {
+/// The body of a function: `let`s, then assignments to the outputs; and, when `equations`, the
+/// program as text and LaTeX.
+fn body(model: &Model, eq: &Equations, f: &Function, equations: bool) -> (TokenStream, Ops, String, String) {
     let roots: Vec<Id> = f.outputs.iter().map(|o| o.2).collect();
     let prog = Program::new(&eq.arena, &roots);
     let sym_tokens = |k: &SymKind| sym_tokens(model, k);
@@ -47,13 +48,28 @@ fn body(model: &Model, eq: &Equations, f: &Function) -> (TokenStream, Ops, Strin
         quote! { #place = #v; }
     });
     let named: Vec<(String, Id)> = f.outputs.iter().map(|o| (o.1.clone(), o.2)).collect();
-    let text = prog.text(&eq.arena, &named);
-    let latex = prog.latex(&eq.arena, &named);
+    let (text, latex) =
+        if equations { (prog.text(&eq.arena, &named), prog.latex(&eq.arena, &named)) } else { Default::default() };
     (quote! { #lets #(#assigns)* }, prog.ops(), text, latex)
 }
 
+/// What the expansion carries besides the generated functions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Options {
+    /// The equations as text and LaTeX in `INFO` (`gpme equations`, the snapshots); a `no_std`
+    /// controller leaves them out (the facade's `equations` feature), and `INFO.equations` and
+    /// `INFO.equations_latex` are then empty.
+    pub equations: bool,
+}
+
+impl Default for Options {
+    fn default() -> Options {
+        Options { equations: true }
+    }
+}
+
 /// Everything `gpme_model!` emits for a validated model.
-pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
+pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream {
     let n = eq.n;
     let m = eq.phi.len();
     let name = &model.name;
@@ -66,15 +82,17 @@ pub fn generate(model: &Model, eq: &Equations) -> TokenStream {
     let mut text = String::new();
     let mut latex = String::new();
     for f in functions(eq, model) {
-        let (b, ops, t, l) = body(model, eq, &f);
+        let (b, ops, t, l) = body(model, eq, &f, options.equations);
         let ident = format_ident!("{}", f.name);
         let (adds, muls, divs, calls) = (ops.adds, ops.muls, ops.divs, ops.calls);
         let fname = f.name.as_str();
         ops_items.push(quote! {
             (#fname, ::gpme::runtime::OpCounts { adds: #adds, muls: #muls, divs: #divs, calls: #calls })
         });
-        text.push_str(&format!("## {fname} ({adds} adds, {muls} muls, {divs} divs, {calls} calls)\n{t}\n"));
-        latex.push_str(&format!("% {fname}\n\\begin{{aligned}}\n{l}\\end{{aligned}}\n\n"));
+        if options.equations {
+            text.push_str(&format!("## {fname} ({adds} adds, {muls} muls, {divs} divs, {calls} calls)\n{t}\n"));
+            latex.push_str(&format!("% {fname}\n\\begin{{aligned}}\n{l}\\end{{aligned}}\n\n"));
+        }
         let sig = match f.name.as_str() {
             "transforms" => quote! { (p: &Params, q: &[f64; N], out: &mut [[[f64; 4]; 4]; N]) },
             "mass_matrix" => quote! { (p: &Params, q: &[f64; N], out: &mut [[f64; N]; N]) },
@@ -323,7 +341,7 @@ fn last_frame_origin(model: &Model, eq: &Equations) -> TokenStream {
     for r in 0..3 {
         outs.push((quote! { out.drift[#r] }, format!("o.d[{r}]"), jd.drift[r]));
     }
-    let (b, ..) = body(model, eq, &Function { name: "last_frame_origin".into(), outputs: outs });
+    let (b, ..) = body(model, eq, &Function { name: "last_frame_origin".into(), outputs: outs }, false);
     quote! {
         /// Kinematics of the origin of the last link frame.
         #[allow(unused_variables, clippy::all)]
