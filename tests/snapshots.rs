@@ -29,6 +29,6 @@ fn ops(info: &gpme::runtime::ModelInfo, function: &str) -> usize {
 fn operation_counts_stay_within_their_budgets() {
     assert!(ops(&gpme_models::paper_4link::INFO, "terms") <= 380);
     assert!(ops(&gpme_models::panda::INFO, "point_flange") <= 700);
-    // The goal for the Puma's M, h and g is 600; today's 740 is held so that it does not grow.
-    assert!(ops(&gpme_models::puma560::INFO, "terms") <= 740);
+    // The goal for the Puma's M, h and g is 600; today's 720 is held so that it does not grow.
+    assert!(ops(&gpme_models::puma560::INFO, "terms") <= 720);
 }

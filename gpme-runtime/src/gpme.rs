@@ -85,10 +85,42 @@ fn kdc_and_velocity_map<const N: usize, const M: usize>(
     Ok((lu, d))
 }
 
+/// [`kdc_and_velocity_map`] over a split of fixed size, `N - M` independent coordinates (the
+/// first of `independent`) and `M` dependent ones: loops that unroll.
+fn kdc_and_velocity_map_fixed<const N: usize, const M: usize>(
+    a: &[[f64; N]; M],
+    independent: &[usize; N],
+    dependent: &[usize; M],
+) -> Result<(Lu<M>, VelocityMap<N, M>), Singular> {
+    let mut kdc = [[0.0; M]; M];
+    for k in 0..M {
+        for l in 0..M {
+            kdc[k][l] = a[k][dependent[l]];
+        }
+    }
+    let lu = Lu::new(&kdc)?;
+    let mut d = [[0.0; N]; M];
+    for &i in &independent[..N.saturating_sub(M)] {
+        let mut col = [0.0; M];
+        for k in 0..M {
+            col[k] = -a[k][i];
+        }
+        lu.solve(&mut col);
+        for l in 0..M {
+            d[l][i] = col[l];
+        }
+    }
+    Ok((lu, d))
+}
+
 /// Eq. (12) assembled and factorised at one state; the right-hand side can be re-solved for
 /// different forces (the friction loop changes only `Q`).
 #[derive(Clone, Copy, Debug)]
 pub struct Gpme<const N: usize, const M: usize> {
+    /// The split as fixed-size arrays: the first `N - M` entries of `independent` are used, so
+    /// every loop below has a trip count known when the sizes are, and unrolls.
+    independent: [usize; N],
+    dependent: [usize; M],
     kdc: Lu<M>,
     d: VelocityMap<N, M>,
     /// `T' M T` over the independent coordinates, factorised.
@@ -106,41 +138,58 @@ pub enum GpmeError {
     SingularSystem,
     /// `A A'` is singular, so [`multipliers`] cannot determine `lambda` (rank-deficient `A`).
     SingularMultipliers,
+    /// The split does not name `N - M` independent and `M` dependent coordinates below `N`.
+    Split,
 }
 
 impl<const N: usize, const M: usize> Gpme<N, M> {
     pub fn assemble(terms: &Terms<N, M>, split: Split) -> Result<Gpme<N, M>, GpmeError> {
-        let (kdc, d) = kdc_and_velocity_map(&terms.a, split).map_err(|_| GpmeError::SingularKdc)?;
+        let n = N.saturating_sub(M);
+        if split.independent.len() != n
+            || split.dependent.len() != M
+            || split.independent.iter().chain(split.dependent).any(|&i| i >= N)
+        {
+            return Err(GpmeError::Split);
+        }
+        let mut independent = [0usize; N];
+        independent[..n].copy_from_slice(split.independent);
+        let mut dependent = [0usize; M];
+        dependent.copy_from_slice(split.dependent);
+        let (kdc, d) =
+            kdc_and_velocity_map_fixed(&terms.a, &independent, &dependent).map_err(|_| GpmeError::SingularKdc)?;
         let m = &terms.mass;
         // M T, column r for the independent coordinate i_r: M[:, i_r] + sum_l M[:, k_l] D[l][i_r].
         let mut mt = [[0.0; N]; N];
         let mut mass_dependent = [[0.0; M]; N];
         for c in 0..N {
-            for (l, &k) in split.dependent.iter().enumerate() {
-                mass_dependent[c][l] = m[c][k];
+            for l in 0..M {
+                mass_dependent[c][l] = m[c][dependent[l]];
             }
-            for (r, &i) in split.independent.iter().enumerate() {
+            for r in 0..n {
+                let i = independent[r];
                 let mut v = m[c][i];
-                for (l, &k) in split.dependent.iter().enumerate() {
-                    v += m[c][k] * d[l][i];
+                for l in 0..M {
+                    v += mass_dependent[c][l] * d[l][i];
                 }
                 mt[c][r] = v;
             }
         }
-        // T' (M T): row r is row i_r of M T plus D[l][i_r] times row k_l.
-        let n = split.independent.len();
+        // T' (M T): row r is row i_r of M T plus D[l][i_r] times row k_l; symmetric, so the
+        // lower triangle is all the factorisation reads.
         let mut s = [[0.0; N]; N];
-        for (r, &i) in split.independent.iter().enumerate() {
-            for c in 0..n {
+        for r in 0..n {
+            let i = independent[r];
+            for c in 0..=r {
                 let mut v = mt[i][c];
-                for (l, &k) in split.dependent.iter().enumerate() {
-                    v += d[l][i] * mt[k][c];
+                for l in 0..M {
+                    v += d[l][i] * mt[dependent[l]][c];
                 }
                 s[r][c] = v;
+                s[c][r] = v;
             }
         }
         let reduced = Cholesky::new_partial(&s, n).map_err(|_| GpmeError::SingularSystem)?;
-        Ok(Gpme { kdc, d, reduced, mass_dependent })
+        Ok(Gpme { independent, dependent, kdc, d, reduced, mass_dependent })
     }
 
     /// `D = dqd_dc/dqd_ic` at this state.
@@ -149,13 +198,13 @@ impl<const N: usize, const M: usize> Gpme<N, M> {
     }
 
     /// `qdd` for generalised forces `f = Q - h - g` and constraint bias `b`.
-    pub fn solve(&self, split: Split, f: &[f64; N], b: &[f64; M]) -> [f64; N] {
-        self.solve_with(split, f, &self.bias(split, b))
+    pub fn solve(&self, f: &[f64; N], b: &[f64; M]) -> [f64; N] {
+        self.solve_with(f, &self.bias(b))
     }
 
     /// What a solve needs of the bias `b` alone, for a loop that re-solves with one `b` and
     /// new forces (the friction loop): `c = -K_dc^-1 b` and `T' M c`.
-    pub fn bias(&self, split: Split, b: &[f64; M]) -> Bias<N, M> {
+    pub fn bias(&self, b: &[f64; M]) -> Bias<N, M> {
         let mut c = [0.0; M];
         for k in 0..M {
             c[k] = -b[k];
@@ -168,10 +217,11 @@ impl<const N: usize, const M: usize> Gpme<N, M> {
             }
         }
         let mut tmc = [0.0; N];
-        for (r, &i) in split.independent.iter().enumerate() {
+        for r in 0..N.saturating_sub(M) {
+            let i = self.independent[r];
             let mut v = mc[i];
-            for (l, &k) in split.dependent.iter().enumerate() {
-                v += self.d[l][i] * mc[k];
+            for l in 0..M {
+                v += self.d[l][i] * mc[self.dependent[l]];
             }
             tmc[r] = v;
         }
@@ -179,27 +229,29 @@ impl<const N: usize, const M: usize> Gpme<N, M> {
     }
 
     /// `qdd` for forces `f` and a prepared bias ([`Gpme::bias`]).
-    pub fn solve_with(&self, split: Split, f: &[f64; N], bias: &Bias<N, M>) -> [f64; N] {
+    pub fn solve_with(&self, f: &[f64; N], bias: &Bias<N, M>) -> [f64; N] {
+        let n = N.saturating_sub(M);
         // T' (f - M c) over the independent coordinates, then the reduced system.
         let mut x = [0.0; N];
-        for (r, &i) in split.independent.iter().enumerate() {
+        for r in 0..n {
+            let i = self.independent[r];
             let mut v = f[i] - bias.tmc[r];
-            for (l, &k) in split.dependent.iter().enumerate() {
-                v += self.d[l][i] * f[k];
+            for l in 0..M {
+                v += self.d[l][i] * f[self.dependent[l]];
             }
             x[r] = v;
         }
-        self.reduced.solve(&mut x);
+        self.reduced.solve_first(&mut x, n);
         let mut qdd = [0.0; N];
-        for (r, &i) in split.independent.iter().enumerate() {
-            qdd[i] = x[r];
+        for r in 0..n {
+            qdd[self.independent[r]] = x[r];
         }
-        for (l, &k) in split.dependent.iter().enumerate() {
+        for l in 0..M {
             let mut v = bias.c[l];
-            for (r, &i) in split.independent.iter().enumerate() {
-                v += self.d[l][i] * x[r];
+            for r in 0..n {
+                v += self.d[l][self.independent[r]] * x[r];
             }
-            qdd[k] = v;
+            qdd[self.dependent[l]] = v;
         }
         qdd
     }
@@ -278,4 +330,26 @@ pub(crate) fn dot<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
         s += a[i] * b[i];
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two unit masses held at equal speed (`A = [1, -1]`) and pushed by `f = (3, 1)`: the
+    /// constraint force is internal, so the accelerations sum to 4, and `A qdd = -b`.
+    #[test]
+    fn the_reduced_system_solves_eq_12_and_a_split_of_the_wrong_size_is_refused() {
+        let terms = Terms::<2, 1> { mass: [[1.0, 0.0], [0.0, 1.0]], a: [[1.0, -1.0]], ..Default::default() };
+        let split = Split { independent: &[0], dependent: &[1] };
+        let g = Gpme::assemble(&terms, split).unwrap();
+        let qdd = g.solve(&[3.0, 1.0], &[0.5]);
+        assert!((qdd[0] - qdd[1] + 0.5).abs() < 1e-15, "{qdd:?}");
+        assert!((qdd[0] + qdd[1] - 4.0).abs() < 1e-15, "{qdd:?}");
+        let refused = |independent: &'static [usize], dependent: &'static [usize]| {
+            Gpme::assemble(&terms, Split { independent, dependent }).err()
+        };
+        assert_eq!(refused(&[0, 1], &[]), Some(GpmeError::Split));
+        assert_eq!(refused(&[0], &[2]), Some(GpmeError::Split));
+    }
 }

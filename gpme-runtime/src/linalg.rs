@@ -146,7 +146,14 @@ impl<const N: usize> Cholesky<N> {
     /// Solves `A x = b` for the leading `n` entries, in place.
     #[inline(always)]
     pub fn solve(&self, b: &mut [f64; N]) {
-        let n = self.n;
+        self.solve_first(b, self.n);
+    }
+
+    /// [`Cholesky::solve`] for a caller that knows the size `n` it factorised (a constant there,
+    /// so that the loops unroll).
+    #[inline]
+    pub fn solve_first(&self, b: &mut [f64; N], n: usize) {
+        debug_assert_eq!(n, self.n);
         for i in 0..n {
             let mut s = b[i];
             for k in 0..i {

@@ -82,6 +82,9 @@ impl<const N: usize> core::fmt::Display for SimError<N> {
                     GpmeError::SingularMultipliers => {
                         "A A' was singular to working precision, so the constraint multipliers are not determined"
                     }
+                    GpmeError::Split => {
+                        "the model's split does not name N - M independent and M dependent coordinates"
+                    }
                 })
             }
             SimError::NonFinite { t, stage_t, .. } => {

@@ -50,14 +50,14 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             Form::Multipliers => None,
         };
         // The bias is the same for every solve of this stage: its part is computed once.
-        let projected = gpme_sys.as_ref().map(|g| (g, g.bias(split, &bias)));
+        let projected = gpme_sys.as_ref().map(|g| (g, g.bias(&bias)));
         let solve = |friction: &[f64; N]| -> Result<[f64; N], SimError<N>> {
             let mut f = [0.0; N];
             for j in 0..N {
                 f[j] = applied[j] + friction[j] - terms.coriolis[j] - terms.gravity[j];
             }
             match &projected {
-                Some((g, prepared)) => Ok(g.solve_with(split, &f, prepared)),
+                Some((g, prepared)) => Ok(g.solve_with(&f, prepared)),
                 None => gpme::multiplier_form(&terms, &f, &bias)
                     .map(|(qdd, _)| qdd)
                     .map_err(|reason| SimError::Singular { t: s.t, stage_t: s.t, reason, last: *s }),

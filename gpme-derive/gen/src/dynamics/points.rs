@@ -20,10 +20,10 @@ pub struct PointExpr {
 /// `i` is `z_i x (p - o_i)` and of a prismatic one `z_i` (`z_i`, `o_i` the axis and origin of
 /// `J_i` in the world), and `d`, the point's acceleration when `qdd = 0`, comes from the forward
 /// recursion of Newton-Euler (`a_l + wd_l x r + w_l x (w_l x r)` in `J_l`, turned into the world).
-/// Against differentiating `p` twice: the Panda's flange 427 operations instead of 1 391, the
-/// paper's `terms` 296 instead of 376 (the drift shares the recursion of h); a Puma wrist point
-/// alone costs more (247 against 148), but its `terms` fewer (974 against 995), so there is no
-/// per-point choice.
+/// Against differentiating `p` twice this is about a third of the operations on the Panda's
+/// flange and a quarter fewer in the paper's `terms` (the drift shares the recursion of h); a
+/// Puma wrist point alone costs more, but the Puma's `terms` with it fewer, so there is no
+/// per-point choice (figures in BENCHMARKS.md).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn jacobian_and_drift(
     a: &mut Arena,

@@ -15,23 +15,31 @@
 
 use super::Op;
 use crate::expr::Id;
+use crate::num::Num;
 use std::collections::{BTreeSet, HashMap};
 
-/// A product's factors, each repeated by its power, sorted: the multiset this pass regroups.
+/// A product's factors, each repeated by its power, sorted, with its coefficient (its magnitude;
+/// the sign stays with the product) as one more factor: the multiset this pass regroups, so that
+/// `k*s3*x5` and `k*c3*x5` share `k*x5`.
 type Monomial = Vec<Id>;
+
+/// Coefficients stand in monomials as ids from here up, the `k`-th distinct one as `COEF + k`:
+/// far past any arena or any pair this pass makes.
+const COEF: usize = 1 << 31;
 
 /// Regroups the products in `ops`, returning the new pair products, whose ids start at `next_id`
 /// (past the arena), in creation order: each one's operands precede it.
 pub(super) fn products(ops: &mut HashMap<Id, Op>, next_id: usize) -> Vec<(Id, Op)> {
     let mut owners: Vec<Id> =
-        ops.keys().copied().filter(|id| monomial(&ops[id]).is_some_and(|m| m.len() >= 2)).collect();
+        ops.keys().copied().filter(|id| matches!(&ops[id], Op::Prod { den, .. } if den.is_empty())).collect();
     owners.sort();
-    let mut monos: Vec<Monomial> = owners.iter().map(|id| monomial(&ops[id]).unwrap_or_default()).collect();
-    // Products with no coefficient and no sign, by their current factors: a pair that is one of
-    // them is reused rather than computed again.
+    let mut coefs: Vec<Num> = Vec::new();
+    let mut monos: Vec<Monomial> = owners.iter().map(|id| monomial(&ops[id], &mut coefs)).collect();
+    // Products with no sign, by their current factors: a pair that is one of them is reused
+    // rather than computed again.
     let mut plain: HashMap<Monomial, Id> = HashMap::new();
     for (k, id) in owners.iter().enumerate() {
-        if is_plain(&ops[id]) {
+        if matches!(ops[id], Op::Prod { negative: false, .. }) {
             plain.insert(monos[k].clone(), *id);
         }
     }
@@ -42,7 +50,7 @@ pub(super) fn products(ops: &mut HashMap<Id, Op>, next_id: usize) -> Vec<(Id, Op
             Some(&p) => p,
             None => {
                 let p = Id::from_index(next_id + made.len());
-                made.push((p, prod_of(&pair)));
+                made.push((p, prod_of(&pair, &coefs)));
                 plain.insert(pair.clone(), p);
                 p
             }
@@ -61,8 +69,9 @@ pub(super) fn products(ops: &mut HashMap<Id, Op>, next_id: usize) -> Vec<(Id, Op
         }
     }
     for (k, id) in owners.iter().enumerate() {
-        if let Some(Op::Prod { num, .. }) = ops.get_mut(id) {
-            *num = runs(&monos[k]);
+        let regrouped = prod_of(&monos[k], &coefs);
+        if let (Some(Op::Prod { coef, num, .. }), Op::Prod { coef: c, num: n, .. }) = (ops.get_mut(id), regrouped) {
+            (*coef, *num) = (c, n);
         }
     }
     made
@@ -156,23 +165,25 @@ pub(super) fn sums(ops: &mut HashMap<Id, Op>, next_id: usize) -> Vec<(Id, Op)> {
     made
 }
 
-fn monomial(op: &Op) -> Option<Monomial> {
-    match op {
-        Op::Prod { num, den, .. } if den.is_empty() => {
-            let mut m: Monomial = num.iter().flat_map(|&(f, k)| std::iter::repeat_n(f, k.max(0) as usize)).collect();
-            m.sort();
-            Some(m)
-        }
-        _ => None,
+fn monomial(op: &Op, coefs: &mut Vec<Num>) -> Monomial {
+    let Op::Prod { coef, num, .. } = op else { return Vec::new() };
+    let mut m: Monomial = num.iter().flat_map(|&(f, k)| std::iter::repeat_n(f, k.max(0) as usize)).collect();
+    if let Some(c) = coef {
+        let k = coefs.iter().position(|d| d == c).unwrap_or_else(|| {
+            coefs.push(*c);
+            coefs.len() - 1
+        });
+        m.push(Id::from_index(COEF + k));
     }
+    m.sort();
+    m
 }
 
-fn is_plain(op: &Op) -> bool {
-    matches!(op, Op::Prod { negative: false, coef: None, den, .. } if den.is_empty())
-}
-
-fn prod_of(m: &[Id]) -> Op {
-    Op::Prod { negative: false, coef: None, num: runs(m), den: vec![] }
+/// The positive product of the factors of `m`, its coefficient (if any) put back.
+fn prod_of(m: &[Id], coefs: &[Num]) -> Op {
+    let coef = m.iter().find(|f| f.index() >= COEF).map(|f| coefs[f.index() - COEF]);
+    let factors: Vec<Id> = m.iter().copied().filter(|f| f.index() < COEF).collect();
+    Op::Prod { negative: false, coef, num: runs(&factors), den: vec![] }
 }
 
 /// Sorted factors as `(factor, power)` runs.
@@ -273,6 +284,23 @@ mod tests {
         assert_eq!(factors(&made[0].1), vec![(id(1), 1), (id(33), 1)]);
         assert_eq!(factors(&ops[&id(40)]), vec![(id(100), 1)]);
         assert_eq!(factors(&ops[&id(41)]), vec![(id(100), 1)]);
+    }
+
+    #[test]
+    fn a_coefficient_is_a_factor_like_the_others() {
+        // 50 = 7*s3*x5 and 51 = -7*c3*x5 share 7*x5: 2 + 2 muls become 1 + 1 + 1.
+        let mut ops = HashMap::from([(id(50), prod(false, Some(7), &[3, 5])), (id(51), prod(true, Some(7), &[4, 5]))]);
+        let made = products(&mut ops, 100);
+        assert_eq!(made.len(), 1);
+        assert!(
+            matches!(&made[0].1, Op::Prod { negative: false, coef: Some(c), num, .. } if *c == crate::num::Num::int(7) && num == &vec![(id(5), 1)])
+        );
+        assert!(
+            matches!(&ops[&id(50)], Op::Prod { negative: false, coef: None, num, .. } if num == &vec![(id(3), 1), (id(100), 1)])
+        );
+        assert!(
+            matches!(&ops[&id(51)], Op::Prod { negative: true, coef: None, num, .. } if num == &vec![(id(4), 1), (id(100), 1)])
+        );
     }
 
     #[test]
