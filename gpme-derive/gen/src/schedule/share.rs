@@ -16,7 +16,9 @@
 use super::Op;
 use crate::expr::Id;
 use crate::num::Num;
-use std::collections::{BTreeSet, HashMap};
+use std::cmp::Reverse;
+use std::collections::{BinaryHeap, HashMap};
+use std::hash::Hash;
 
 /// A product's factors, each repeated by its power, sorted, with its coefficient (its magnitude;
 /// the sign stays with the product) as one more factor: the multiset this pass regroups, so that
@@ -43,8 +45,12 @@ pub(super) fn products(ops: &mut HashMap<Id, Op>, next_id: usize) -> Vec<(Id, Op
             plain.insert(monos[k].clone(), *id);
         }
     }
+    let mut pairs: PairCounts<(Id, Id)> = PairCounts::default();
+    for (k, m) in monos.iter().enumerate() {
+        pairs.add(k, &factor_pairs(m));
+    }
     let mut made: Vec<(Id, Op)> = Vec::new();
-    while let Some((x, y)) = most_common_pair(&monos) {
+    while let Some((x, y)) = pairs.most_common() {
         let pair = vec![x, y];
         let p = match plain.get(&pair) {
             Some(&p) => p,
@@ -55,13 +61,16 @@ pub(super) fn products(ops: &mut HashMap<Id, Op>, next_id: usize) -> Vec<(Id, Op
                 p
             }
         };
-        for (k, m) in monos.iter_mut().enumerate() {
+        for k in pairs.holders((x, y)) {
+            let m = &mut monos[k];
             let old = m.clone();
             if owners[k] == p || !take_pair(m, x, y) {
                 continue;
             }
             m.push(p);
             m.sort();
+            pairs.remove(&factor_pairs(&old));
+            pairs.add(k, &factor_pairs(m));
             if plain.get(&old) == Some(&owners[k]) {
                 plain.remove(&old);
                 plain.insert(m.clone(), owners[k]);
@@ -111,27 +120,12 @@ pub(super) fn sums(ops: &mut HashMap<Id, Op>, next_id: usize) -> Vec<(Id, Op)> {
             }
         }
     }
+    let mut pairs: PairCounts<(Id, Id, bool)> = PairCounts::default();
+    for (k, t) in terms.iter().enumerate() {
+        pairs.add(k, &term_pairs(t));
+    }
     let mut made: Vec<(Id, Op)> = Vec::new();
-    loop {
-        let mut counts: HashMap<(Id, Id, bool), usize> = HashMap::new();
-        let mut seen: BTreeSet<(Id, Id, bool)> = BTreeSet::new();
-        for t in terms.iter().filter(|t| t.len() >= 3) {
-            seen.clear();
-            for i in 0..t.len() {
-                for j in i + 1..t.len() {
-                    seen.insert((t[i].0, t[j].0, t[i].1 != t[j].1));
-                }
-            }
-            for &pair in &seen {
-                *counts.entry(pair).or_insert(0) += 1;
-            }
-        }
-        let Some(((x, y, differ), count)) = counts.into_iter().max_by(|(p, c), (q, d)| c.cmp(d).then(q.cmp(p))) else {
-            break;
-        };
-        if count < 2 {
-            break;
-        }
+    while let Some((x, y, differ)) = pairs.most_common() {
         // The pair as `x + y` or `x - y`; `negated` when the node read holds `-x - y` or `-x + y`.
         let (p, negated) = match known.get(&(x, y, differ)) {
             Some(&found) => found,
@@ -142,18 +136,25 @@ pub(super) fn sums(ops: &mut HashMap<Id, Op>, next_id: usize) -> Vec<(Id, Op)> {
                 (p, false)
             }
         };
-        for t in terms.iter_mut().filter(|t| t.len() >= 3) {
+        for k in pairs.holders((x, y, differ)) {
+            let t = &mut terms[k];
+            if t.len() < 3 {
+                continue;
+            }
             let Some(i) = t.iter().position(|&(f, _)| f == x) else { continue };
             let Some(j) = t.iter().position(|&(f, _)| f == y) else { continue };
             if (t[i].1 != t[j].1) != differ {
                 continue;
             }
+            let old = t.clone();
             let sign = t[i].1 != negated;
             let (lo, hi) = if i < j { (i, j) } else { (j, i) };
             t.remove(hi);
             t.remove(lo);
             t.push((p, sign));
             t.sort();
+            pairs.remove(&term_pairs(&old));
+            pairs.add(k, &term_pairs(t));
         }
     }
     for (k, id) in owners.iter().enumerate() {
@@ -198,23 +199,85 @@ fn runs(m: &[Id]) -> Vec<(Id, i32)> {
     out
 }
 
-/// The pair of factors in the most monomials (a monomial counts once per pair), if in two or
-/// more; ties to the smallest pair so that the output depends only on the program.
-fn most_common_pair(monos: &[Monomial]) -> Option<(Id, Id)> {
-    let mut counts: HashMap<(Id, Id), usize> = HashMap::new();
-    let mut seen: BTreeSet<(Id, Id)> = BTreeSet::new();
-    for m in monos.iter().filter(|m| m.len() >= 2) {
-        seen.clear();
-        for i in 0..m.len() {
-            for j in i + 1..m.len() {
-                seen.insert((m[i], m[j]));
-            }
-        }
-        for &pair in &seen {
-            *counts.entry(pair).or_insert(0) += 1;
+/// The distinct pairs of factors of a monomial.
+fn factor_pairs(m: &[Id]) -> Vec<(Id, Id)> {
+    let mut out: Vec<(Id, Id)> = (0..m.len()).flat_map(|i| (i + 1..m.len()).map(move |j| (m[i], m[j]))).collect();
+    out.sort();
+    out.dedup();
+    out
+}
+
+/// The distinct pairs of terms of a sum of three or more (as `(x, y, signs differ)`); a sum of
+/// two is left whole, since a pair would be all of it.
+fn term_pairs(t: &Terms) -> Vec<(Id, Id, bool)> {
+    if t.len() < 3 {
+        return Vec::new();
+    }
+    let mut out: Vec<(Id, Id, bool)> =
+        (0..t.len()).flat_map(|i| (i + 1..t.len()).map(move |j| (t[i].0, t[j].0, t[i].1 != t[j].1))).collect();
+    out.sort();
+    out.dedup();
+    out
+}
+
+/// For every pair, how many products (or sums) hold it and which: kept up to date as they are
+/// regrouped, so that each pass costs the products it changes rather than a recount of all.
+#[derive(Debug)]
+struct PairCounts<K> {
+    count: HashMap<K, usize>,
+    holders: HashMap<K, Vec<usize>>,
+    /// `(count, pair)` each time a count changes; entries whose count is no longer the pair's
+    /// are dropped as they come up.
+    heap: BinaryHeap<(usize, Reverse<K>)>,
+}
+
+impl<K> Default for PairCounts<K> {
+    fn default() -> Self {
+        PairCounts { count: HashMap::new(), holders: HashMap::new(), heap: BinaryHeap::new() }
+    }
+}
+
+impl<K: Copy + Ord + Hash> PairCounts<K> {
+    fn add(&mut self, item: usize, pairs: &[K]) {
+        for &k in pairs {
+            let c = self.count.entry(k).or_insert(0);
+            *c += 1;
+            self.heap.push((*c, Reverse(k)));
+            self.holders.entry(k).or_default().push(item);
         }
     }
-    counts.into_iter().filter(|&(_, c)| c >= 2).max_by(|(p, c), (q, d)| c.cmp(d).then(q.cmp(p))).map(|(p, _)| p)
+
+    fn remove(&mut self, pairs: &[K]) {
+        for k in pairs {
+            if let Some(c) = self.count.get_mut(k) {
+                *c -= 1;
+                self.heap.push((*c, Reverse(*k)));
+            }
+        }
+    }
+
+    /// The pair held by the most items, if by two or more; ties to the smallest pair, so that the
+    /// output depends only on the program.
+    fn most_common(&mut self) -> Option<K> {
+        while let Some(&(c, Reverse(k))) = self.heap.peek() {
+            if c < 2 {
+                return None;
+            }
+            self.heap.pop();
+            if self.count.get(&k) == Some(&c) {
+                return Some(k);
+            }
+        }
+        None
+    }
+
+    /// The items that held `k` at some point, in order, each once (the caller checks each).
+    fn holders(&mut self, k: K) -> Vec<usize> {
+        let mut items = self.holders.remove(&k).unwrap_or_default();
+        items.sort_unstable();
+        items.dedup();
+        items
+    }
 }
 
 /// Removes one `x` and one `y` from `m` (sorted); false, leaving `m` alone, unless both are in it.
