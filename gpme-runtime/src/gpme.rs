@@ -46,59 +46,61 @@ pub struct Split<'a> {
 /// the initial conditions need it for Newton on `Phi(q) = 0` over the dependent coordinates: one
 /// builder, so that both always agree on which columns of `A` are `K_dc` and in what order (row
 /// `l` of a solve belongs to `split.dependent[l]`). Fails when the chosen dependent coordinates
-/// cannot be solved for at this configuration.
+/// cannot be solved for at this configuration (or, as column 0, when the split does not name `M`
+/// dependent coordinates below `N`).
 pub fn factor_kdc<const N: usize, const M: usize>(a: &[[f64; N]; M], split: Split) -> Result<Lu<M>, Singular> {
-    let mut kdc = [[0.0; M]; M];
-    for k in 0..M {
-        for (l, &j) in split.dependent.iter().enumerate() {
-            kdc[k][l] = a[k][j];
-        }
+    let dependent = <[usize; M]>::try_from(split.dependent).map_err(|_| Singular { column: 0 })?;
+    if dependent.iter().any(|&j| j >= N) {
+        return Err(Singular { column: 0 });
     }
-    Lu::new(&kdc)
+    kdc_of(a, &dependent)
 }
 
-/// `D = -K_dc^-1 K_ic` from the constraint rows (eq. 11).
-pub fn velocity_map<const N: usize, const M: usize>(
-    a: &[[f64; N]; M],
-    split: Split,
-) -> Result<VelocityMap<N, M>, Singular> {
-    Ok(kdc_and_velocity_map(a, split)?.1)
-}
-
-/// `K_dc` factorised, and `D`.
-fn kdc_and_velocity_map<const N: usize, const M: usize>(
-    a: &[[f64; N]; M],
-    split: Split,
-) -> Result<(Lu<M>, VelocityMap<N, M>), Singular> {
-    let lu = factor_kdc(a, split)?;
-    let mut d = [[0.0; N]; M];
-    for &i in split.independent {
-        let mut col = [0.0; M];
-        for k in 0..M {
-            col[k] = -a[k][i];
-        }
-        lu.solve(&mut col);
-        for l in 0..M {
-            d[l][i] = col[l];
-        }
-    }
-    Ok((lu, d))
-}
-
-/// [`kdc_and_velocity_map`] over a split of fixed size, `N - M` independent coordinates (the
-/// first of `independent`) and `M` dependent ones: loops that unroll.
-fn kdc_and_velocity_map_fixed<const N: usize, const M: usize>(
-    a: &[[f64; N]; M],
-    independent: &[usize; N],
-    dependent: &[usize; M],
-) -> Result<(Lu<M>, VelocityMap<N, M>), Singular> {
+fn kdc_of<const N: usize, const M: usize>(a: &[[f64; N]; M], dependent: &[usize; M]) -> Result<Lu<M>, Singular> {
     let mut kdc = [[0.0; M]; M];
     for k in 0..M {
         for l in 0..M {
             kdc[k][l] = a[k][dependent[l]];
         }
     }
-    let lu = Lu::new(&kdc)?;
+    Lu::new(&kdc)
+}
+
+/// `D = -K_dc^-1 K_ic` from the constraint rows (eq. 11). Fails when `K_dc` is singular, or
+/// (as column 0) when the split does not name `N - M` independent and `M` dependent coordinates.
+pub fn velocity_map<const N: usize, const M: usize>(
+    a: &[[f64; N]; M],
+    split: Split,
+) -> Result<VelocityMap<N, M>, Singular> {
+    let (independent, dependent) = fixed_split::<N, M>(split).ok_or(Singular { column: 0 })?;
+    Ok(kdc_and_velocity_map(a, &independent, &dependent)?.1)
+}
+
+/// The split as fixed-size arrays, the first `N - M` entries of `independent` used, so that every
+/// loop over it has a trip count known when the sizes are, and unrolls; `None` unless it names
+/// `N - M` independent and `M` dependent coordinates, all below `N`.
+fn fixed_split<const N: usize, const M: usize>(split: Split) -> Option<([usize; N], [usize; M])> {
+    let n = N.saturating_sub(M);
+    if split.independent.len() != n
+        || split.dependent.len() != M
+        || split.independent.iter().chain(split.dependent).any(|&i| i >= N)
+    {
+        return None;
+    }
+    let mut independent = [0usize; N];
+    independent[..n].copy_from_slice(split.independent);
+    let mut dependent = [0usize; M];
+    dependent.copy_from_slice(split.dependent);
+    Some((independent, dependent))
+}
+
+/// `K_dc` factorised, and `D`, over a split of fixed size ([`fixed_split`]).
+fn kdc_and_velocity_map<const N: usize, const M: usize>(
+    a: &[[f64; N]; M],
+    independent: &[usize; N],
+    dependent: &[usize; M],
+) -> Result<(Lu<M>, VelocityMap<N, M>), Singular> {
+    let lu = kdc_of(a, dependent)?;
     let mut d = [[0.0; N]; M];
     for &i in &independent[..N.saturating_sub(M)] {
         let mut col = [0.0; M];
@@ -117,8 +119,7 @@ fn kdc_and_velocity_map_fixed<const N: usize, const M: usize>(
 /// different forces (the friction loop changes only `Q`).
 #[derive(Clone, Copy, Debug)]
 pub struct Gpme<const N: usize, const M: usize> {
-    /// The split as fixed-size arrays: the first `N - M` entries of `independent` are used, so
-    /// every loop below has a trip count known when the sizes are, and unrolls.
+    /// The split ([`fixed_split`]).
     independent: [usize; N],
     dependent: [usize; M],
     kdc: Lu<M>,
@@ -145,18 +146,8 @@ pub enum GpmeError {
 impl<const N: usize, const M: usize> Gpme<N, M> {
     pub fn assemble(terms: &Terms<N, M>, split: Split) -> Result<Gpme<N, M>, GpmeError> {
         let n = N.saturating_sub(M);
-        if split.independent.len() != n
-            || split.dependent.len() != M
-            || split.independent.iter().chain(split.dependent).any(|&i| i >= N)
-        {
-            return Err(GpmeError::Split);
-        }
-        let mut independent = [0usize; N];
-        independent[..n].copy_from_slice(split.independent);
-        let mut dependent = [0usize; M];
-        dependent.copy_from_slice(split.dependent);
-        let (kdc, d) =
-            kdc_and_velocity_map_fixed(&terms.a, &independent, &dependent).map_err(|_| GpmeError::SingularKdc)?;
+        let (independent, dependent) = fixed_split::<N, M>(split).ok_or(GpmeError::Split)?;
+        let (kdc, d) = kdc_and_velocity_map(&terms.a, &independent, &dependent).map_err(|_| GpmeError::SingularKdc)?;
         let m = &terms.mass;
         // M T, column r for the independent coordinate i_r: M[:, i_r] + sum_l M[:, k_l] D[l][i_r].
         let mut mt = [[0.0; N]; N];
