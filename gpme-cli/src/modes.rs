@@ -302,9 +302,12 @@ pub fn short_time_peaks(tr: &Trajectory, j: usize, min_frequency: f64) -> ShortT
     }
     let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
     let (len, hop) = ((STFT_WINDOW / dt).round() as usize, ((STFT_HOP / dt).round() as usize).max(1));
-    let mut start = 0;
+    if len < 16 || len > d.len() {
+        return out;
+    }
     let fft = Fft::new(8 * len.next_power_of_two());
-    while len >= 16 && start + len <= d.len() {
+    let mut start = 0;
+    while start + len <= d.len() {
         let (f, a) = spectrum_with(&fft, &d[start..start + len], dt);
         if let Some(peak) = spectral_peak(&f, &a, min_frequency, dt * (len - 1) as f64) {
             out.t.push(t[start] + 0.5 * dt * (len - 1) as f64);

@@ -78,14 +78,18 @@ pub fn velocity_map<const N: usize, const M: usize>(
 
 /// The split as fixed-size arrays, the first `N - M` entries of `independent` used, so that every
 /// loop over it has a trip count known when the sizes are, and unrolls; `None` unless it names
-/// `N - M` independent and `M` dependent coordinates, all below `N`.
+/// `N - M` independent and `M` dependent coordinates, each of the `N` once.
 fn fixed_split<const N: usize, const M: usize>(split: Split) -> Option<([usize; N], [usize; M])> {
     let n = N.saturating_sub(M);
-    if split.independent.len() != n
-        || split.dependent.len() != M
-        || split.independent.iter().chain(split.dependent).any(|&i| i >= N)
-    {
+    if split.independent.len() != n || split.dependent.len() != M {
         return None;
+    }
+    let mut seen = [false; N];
+    for &i in split.independent.iter().chain(split.dependent) {
+        if i >= N || seen[i] {
+            return None;
+        }
+        seen[i] = true;
     }
     let mut independent = [0usize; N];
     independent[..n].copy_from_slice(split.independent);
@@ -139,7 +143,7 @@ pub enum GpmeError {
     SingularSystem,
     /// `A A'` is singular, so [`multipliers`] cannot determine `lambda` (rank-deficient `A`).
     SingularMultipliers,
-    /// The split does not name `N - M` independent and `M` dependent coordinates below `N`.
+    /// The split does not name `N - M` independent and `M` dependent coordinates, each once.
     Split,
 }
 
@@ -342,5 +346,6 @@ mod tests {
         };
         assert_eq!(refused(&[0, 1], &[]), Some(GpmeError::Split));
         assert_eq!(refused(&[0], &[2]), Some(GpmeError::Split));
+        assert_eq!(refused(&[0], &[0]), Some(GpmeError::Split));
     }
 }

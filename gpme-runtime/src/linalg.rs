@@ -152,7 +152,7 @@ impl<const N: usize> Cholesky<N> {
     /// [`Cholesky::solve`] for a caller that knows the size `n` it factorised (a constant there,
     /// so that the loops unroll).
     #[inline]
-    pub fn solve_first(&self, b: &mut [f64; N], n: usize) {
+    pub(crate) fn solve_first(&self, b: &mut [f64; N], n: usize) {
         debug_assert_eq!(n, self.n);
         for i in 0..n {
             let mut s = b[i];

@@ -338,7 +338,21 @@ fn equations_can_be_left_out() {
         assert!(with.contains("## terms"), "{name}: the default expansion carries the equations");
         assert!(!without.contains("## terms") && !without.contains("aligned"), "{name}: equations left in");
         assert!(without.contains("equations : \"\""), "{name}: INFO.equations is not empty");
-        let functions = |s: &str| s[..s.find("pub static INFO").unwrap_or(0)].to_string();
-        assert_eq!(functions(&with), functions(&without), "{name}: the generated functions differ");
+        // Everything else is the same: `with` with its two equation strings emptied is `without`.
+        let emptied = ["equations : ", "equations_latex : "].iter().fold(with.clone(), |s, key| {
+            let start = s.find(key).map(|i| i + key.len()).expect("an equations field");
+            let body = &s[start + 1..];
+            let mut end = 0;
+            while let Some(k) = body[end..].find('"') {
+                end += k;
+                // A quote after an even run of backslashes ends the literal.
+                if (body[..end].len() - body[..end].trim_end_matches('\\').len()) % 2 == 0 {
+                    break;
+                }
+                end += 1;
+            }
+            format!("{}\"\"{}", &s[..start], &body[end + 1..])
+        });
+        assert!(emptied == without, "{name}: the expansions differ in more than the equations");
     }
 }

@@ -83,7 +83,7 @@ impl<const N: usize> core::fmt::Display for SimError<N> {
                         "A A' was singular to working precision, so the constraint multipliers are not determined"
                     }
                     GpmeError::Split => {
-                        "the model's split does not name N - M independent and M dependent coordinates"
+                        "the model's split does not name N - M independent and M dependent coordinates, each once"
                     }
                 })
             }

@@ -199,7 +199,7 @@ pub fn derive(model: &Model) -> Equations {
             Some(l) => l.post.apply(&mut a, r),
             None => r,
         };
-        let (jacobian, drift) = jacobian_and_drift(&mut a, &chain, &frames, &world, &syms, link, in_joint, &position);
+        let (jacobian, drift) = jacobian_and_drift(&mut a, &chain, &frames, &world, &syms, link, in_joint);
         points.push(PointExpr { position, jacobian, drift });
     }
 
@@ -207,8 +207,7 @@ pub fn derive(model: &Model) -> Equations {
     let tip_origin = match (transforms.last(), chain.links.last()) {
         (Some(t), Some(l)) => {
             let (origin, in_joint) = (t.p, l.post.p);
-            let (jacobian, drift) =
-                jacobian_and_drift(&mut a, &chain, &frames, &world, &syms, n - 1, in_joint, &origin);
+            let (jacobian, drift) = jacobian_and_drift(&mut a, &chain, &frames, &world, &syms, n - 1, in_joint);
             PointExpr { position: origin, jacobian, drift }
         }
         _ => {

@@ -15,9 +15,8 @@ pub struct PointExpr {
     pub drift: V3,
 }
 
-/// C and d of a point fixed in link `link` at `r` (in `J_link` coordinates), whose world position
-/// is `p`, by the recursions rather than by differentiating `p`: C's column of a revolute joint
-/// `i` is `z_i x (p - o_i)` and of a prismatic one `z_i` (`z_i`, `o_i` the axis and origin of
+/// C and d of a point fixed in link `link` at `r` (in `J_link` coordinates), by the recursions
+/// rather than by differentiating its position `p`: C's column of a revolute joint `i` is `z_i x (p - o_i)` and of a prismatic one `z_i` (`z_i`, `o_i` the axis and origin of
 /// `J_i` in the world), and `d`, the point's acceleration when `qdd = 0`, comes from the forward
 /// recursion of Newton-Euler (`a_l + wd_l x r + w_l x (w_l x r)` in `J_l`, turned into the world).
 /// Against differentiating `p` twice this is about a third of the operations on the Panda's
@@ -33,22 +32,27 @@ pub(super) fn jacobian_and_drift(
     syms: &Symbols,
     link: usize,
     r: V3,
-    p: &V3,
 ) -> (Vec<[Id; 3]>, V3) {
     let z = a.zero();
     let mut columns: Vec<Vec<Id>> = vec![Vec::new(); syms.q.len() * 3];
-    for (i, l) in chain.links.iter().enumerate().take(link + 1) {
+    // `p - o_i` from the link outwards, as `R_l r` plus each joint frame's offset from the one
+    // before (`o_i - o_(i-1) = R_(i-1) p_i`), never as a difference: subtracting `o_i` leaves
+    // its terms and their negation side by side, which no later pass cancels.
+    let Some(end) = world.get(link) else { return (vec![[z; 3]; syms.q.len()], v_zero(a)) };
+    let mut arm = mat_vec(a, &end.r, r);
+    for i in (0..=link.min(chain.links.len().saturating_sub(1))).rev() {
+        let l = &chain.links[i];
         let axis = [world[i].r[0][2], world[i].r[1][2], world[i].r[2][2]];
         let col = match l.kind {
-            JointKind::Revolute => {
-                let o = world[i].p;
-                let arm = [a.sub(p[0], o[0]), a.sub(p[1], o[1]), a.sub(p[2], o[2])];
-                cross(a, axis, arm)
-            }
+            JointKind::Revolute => cross(a, axis, arm),
             JointKind::Prismatic => axis,
         };
         for k in 0..3 {
             columns[l.coord.index() * 3 + k].push(col[k]);
+        }
+        if i > 0 {
+            let offset = mat_vec(a, &world[i - 1].r, frames[i].p);
+            arm = v_add(a, arm, offset);
         }
     }
     let jac: Vec<[Id; 3]> = (0..syms.q.len()).map(|c| std::array::from_fn(|k| a.add(&columns[c * 3 + k]))).collect();
@@ -57,11 +61,10 @@ pub(super) fn jacobian_and_drift(
     let Some(&LinkMotion { w, wd, acc }) = link_motions(a, chain, frames, &syms.qd, &zeros, g0).get(link) else {
         return (jac, v_zero(a));
     };
-    let Some(to_world) = world.get(link) else { return (jac, v_zero(a)) };
     let t1 = cross(a, wd, r);
     let wr = cross(a, w, r);
     let t2 = cross(a, w, wr);
     let s = v_add(a, acc, t1);
     let local = v_add(a, s, t2);
-    (jac, mat_vec(a, &to_world.r, local))
+    (jac, mat_vec(a, &end.r, local))
 }

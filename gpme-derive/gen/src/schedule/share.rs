@@ -148,13 +148,27 @@ pub(super) fn sums(ops: &mut HashMap<Id, Op>, next_id: usize) -> Vec<(Id, Op)> {
             }
             let old = t.clone();
             let sign = t[i].1 != negated;
+            // A sum that already reads `p` with the same sign is left as it is (a term twice);
+            // with the other sign the two cancel, unless nothing would be left (an empty sum).
+            if t.contains(&(p, sign)) || (t.len() == 3 && t.contains(&(p, !sign))) {
+                continue;
+            }
             let (lo, hi) = if i < j { (i, j) } else { (j, i) };
             t.remove(hi);
             t.remove(lo);
-            t.push((p, sign));
+            match t.iter().position(|&term| term == (p, !sign)) {
+                Some(c) => {
+                    t.remove(c);
+                }
+                None => t.push((p, sign)),
+            }
             t.sort();
             pairs.remove(&term_pairs(&old));
             pairs.add(k, &term_pairs(t));
+            // A sum down to two terms is itself a pair that later sums can read.
+            if let [(x0, n0), (x1, n1)] = t[..] {
+                known.entry((x0, x1, n0 != n1)).or_insert((owners[k], n0));
+            }
         }
     }
     for (k, id) in owners.iter().enumerate() {
@@ -394,6 +408,26 @@ mod tests {
         assert_eq!(terms(30), vec![t(false, 3), t(false, 100)]);
         assert_eq!(terms(31), vec![t(false, 4), t(true, 100)]);
         assert_eq!(terms(32), vec![t(false, 100), t(true, 5)]);
+    }
+
+    #[test]
+    fn a_scheduled_two_term_sum_is_read_with_its_sign_and_cancels_its_negation() {
+        // 60 = -a + b is scheduled; 61 = a - b + c reads it negated; 62 = -a + b + d + (-60)
+        // would hold 60 and its negation: the two cancel, leaving d.
+        let t = |neg: bool, i: usize| (neg, id(i));
+        let mut ops = HashMap::from([
+            (id(60), Op::Sum(vec![t(true, 1), t(false, 2)])),
+            (id(61), Op::Sum(vec![t(false, 1), t(true, 2), t(false, 3)])),
+            (id(62), Op::Sum(vec![t(true, 1), t(false, 2), t(false, 4), t(true, 60)])),
+        ]);
+        let made = sums(&mut ops, 100);
+        assert!(made.is_empty(), "{made:?}");
+        let terms = |i: usize| match &ops[&id(i)] {
+            Op::Sum(ts) => ts.clone(),
+            _ => panic!("not a sum"),
+        };
+        assert_eq!(terms(61), vec![t(false, 3), t(true, 60)]);
+        assert_eq!(terms(62), vec![t(false, 4)]);
     }
 
     #[test]
