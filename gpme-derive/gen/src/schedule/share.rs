@@ -1,17 +1,18 @@
-//! Product sharing: products that have factors in common compute the common part once.
+//! Sharing in products and sums: what several of them have in common is computed once.
 //!
 //! The arena keeps products flat and sorted (`c0*c2` and `c0*c2*c3` are two unrelated nodes),
 //! which makes hash-consing canonical but leaves multiplications on the table: two products
 //! that differ only in their coefficient or sign (`-s1*x33`, `s1*x33`) or that contain the same
-//! pair of factors each multiply that pair themselves. This pass turns the scheduled products
-//! into binary chains by repeatedly taking the pair of factors that occurs in the most products
-//! (at least two), computing it once, and putting it in their place (the greedy pairing of
-//! Paar's algorithm for common subexpressions). A pair that is already a scheduled product with
-//! no coefficient is that product, not a new one.
+//! pair of factors each multiply that pair themselves; sums likewise. This pass turns the
+//! scheduled products into binary chains by repeatedly taking the pair of factors (a
+//! coefficient counts as one) that occurs in the most products, at least two, computing it once
+//! and putting it in their place (the greedy pairing of Paar's algorithm for common
+//! subexpressions); then the same for the terms of sums, up to a common sign. A pair that is
+//! already a scheduled product without a sign, or a scheduled two-term sum, is read from it.
 //!
-//! It only regroups multiplications (`a*b*c` as `(a*b)*c`), so values agree with the flat
-//! program up to the rounding of a reordered product; the property tests compare the emitted
-//! code with the numeric path on random states.
+//! It only regroups (`a*b*c` as `(a*b)*c`), so values agree with the flat program up to the
+//! rounding of a reordered product or sum; the property tests compare the emitted code with the
+//! numeric path on random states.
 
 use super::Op;
 use crate::expr::Id;
