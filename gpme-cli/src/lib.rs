@@ -7,6 +7,7 @@
 pub mod analysis;
 pub mod cli;
 pub mod commands;
+pub mod fft;
 pub mod limits;
 pub mod model_file;
 pub mod modes;

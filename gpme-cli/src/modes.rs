@@ -31,7 +31,8 @@ use gpme::runtime::{Drive, LuGre, Model, Terms};
 use nalgebra::{DMatrix, SymmetricEigen};
 use serde::Serialize;
 
-use crate::analysis::{derivative, oscillation, spectral_peak, spectrum_with, Fft};
+use crate::analysis::{derivative, oscillation, spectral_peak, spectrum_with};
+use crate::fft::Fft;
 use crate::trajectory::Trajectory;
 
 /// The modes are evaluated at recorded samples this far apart (s).
