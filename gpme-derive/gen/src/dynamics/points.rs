@@ -19,10 +19,10 @@ pub struct PointExpr {
 /// rather than by differentiating its position `p`: C's column of a revolute joint `i` is `z_i x (p - o_i)` and of a prismatic one `z_i` (`z_i`, `o_i` the axis and origin of
 /// `J_i` in the world), and `d`, the point's acceleration when `qdd = 0`, comes from the forward
 /// recursion of Newton-Euler (`a_l + wd_l x r + w_l x (w_l x r)` in `J_l`, turned into the world).
-/// Against differentiating `p` twice this is about a third of the operations on the Panda's
-/// flange and a quarter fewer in the paper's `terms` (the drift shares the recursion of h); a
-/// Puma wrist point alone costs more, but the Puma's `terms` with it fewer, so there is no
-/// per-point choice (figures in BENCHMARKS.md).
+/// Against differentiating `p` twice (measured when this replaced it): the Panda's flange 1 391
+/// -> 427 operations, the paper's `terms` 376 -> 296 (the drift shares the recursion of h); a
+/// Puma wrist point alone 148 -> 247, but the Puma's `terms` with its points 995 -> 974, so there
+/// is no per-point choice.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn jacobian_and_drift(
     a: &mut Arena,

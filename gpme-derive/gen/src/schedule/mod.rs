@@ -1,8 +1,9 @@
-//! Schedule: the reachable nodes of a set of outputs, in id order, one statement each, and
-//! their operation counts.
+//! Schedule: the reachable nodes of a set of outputs, one statement each, in id order with every
+//! operand before its reader, and their operation counts.
 //!
 //! Hash-consing already shared every repeated subexpression, so common-subexpression elimination
-//! is the schedule itself: a node reachable from several outputs is computed once. The same
+//! is the schedule itself: a node reachable from several outputs is computed once; then
+//! `share.rs` computes once what several flat products or sums have in common. The same
 //! straight-line program is rendered as Rust tokens ([`crate::emit`]) and as text and LaTeX
 //! ([`crate::render`]), and its operations are counted from the same statements.
 
@@ -208,25 +209,19 @@ impl Program {
                 ops.insert(id, op);
             }
         }
-        // Products regrouped so that common factors are multiplied once; the pairs it adds get
-        // ids past the arena and sort right after their last operand, so that the order stays
-        // the arena's topological order.
-        let mut made = share::products(&mut ops, a.len());
+        // Products and sums regrouped so that common factors and terms are computed once; the
+        // pairs this adds get ids past the arena.
+        let made = share::products(&mut ops, a.len());
         let sums = share::sums(&mut ops, a.len() + made.len());
-        made.extend(sums);
-        let mut key: HashMap<Id, (usize, usize)> = HashMap::new();
-        let key_of = |key: &HashMap<Id, (usize, usize)>, id: Id| key.get(&id).copied().unwrap_or((id.index(), 0));
-        for (p, op) in &made {
-            let (major, minor) = operands(op).into_iter().map(|c| key_of(&key, c)).max().unwrap_or((0, 0));
-            key.insert(*p, (major, minor + 1));
-        }
         ops.extend(made);
+        ops.extend(sums);
         fold_negations(&mut ops);
-        let mut by_key: Vec<Id> = reachable_ops(&ops, roots);
-        by_key.sort_by_key(|&id| (key_of(&key, id), id));
-        // A product or sum may now read a node that sharing found later in the arena (`3*x*y*z`
-        // reads `x*y*z`), so the order is the key order with every operand moved before its reader.
-        let order = operands_first(&ops, &by_key);
+        let mut by_id: Vec<Id> = reachable_ops(&ops, roots);
+        by_id.sort();
+        // The new pairs, and nodes that sharing found later in the arena (`3*x*y*z` reads
+        // `x*y*z`), are read before their id comes up: arena order, with every operand moved
+        // before its first reader.
+        let order = operands_first(&ops, &by_id);
 
         let mut stmts = Vec::new();
         let mut slot = HashMap::new();
