@@ -1,7 +1,8 @@
 //! Emit: the generated module as Rust tokens, one straight-line function per term.
 //!
 //! Output is deterministic: statement order is arena order (the products and sums that sharing
-//! adds, and what they read, just before their first reader), which depends only on the declaration. Paths into the runtime are absolute (`::gpme::runtime`), so the expansion works
+//! adds, and what they read, just before their first reader), which depends only on the
+//! declaration. Paths into the runtime are absolute (`::gpme::runtime`), so the expansion works
 //! wherever the facade crate is a dependency.
 
 use crate::dynamics::{Equations, MassAlgorithm};
