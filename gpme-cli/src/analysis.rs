@@ -126,15 +126,18 @@ pub fn spectrum_with(fft: &Fft, x: &[f64], dt: f64) -> (Vec<f64>, Vec<f64>) {
         return (vec![], vec![]);
     }
     let size = fft.size();
-    let mut re = vec![0.0; size];
-    let mut im = vec![0.0; size];
     let mut wsum = 0.0;
-    for (i, v) in x.iter().enumerate() {
-        let w = 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / (n - 1) as f64).cos();
-        re[i] = v * w;
-        wsum += w;
-    }
-    fft.run(&mut re, &mut im);
+    let windowed: Vec<f64> = x
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let w = 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / (n - 1) as f64).cos();
+            wsum += w;
+            v * w
+        })
+        .collect();
+    let (mut re, mut im) = (vec![0.0; size], vec![0.0; size]);
+    fft.run_padded(&windowed, &mut re, &mut im);
     let bins = size / 2;
     let freq = (0..bins).map(|k| k as f64 / (size as f64 * dt)).collect();
     let amp = (0..bins).map(|k| 2.0 * (re[k] * re[k] + im[k] * im[k]).sqrt() / wsum).collect();

@@ -3,6 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
+use rayon::prelude::*;
+
 use crate::report::Study;
 use crate::trajectory::Trajectory;
 use crate::{fail, ToolError};
@@ -59,43 +61,62 @@ impl Study {
     }
 
     fn write_files(&self, dir: &Path) -> Result<Vec<PathBuf>, ToolError> {
+        // Each file is written by a task of its own, the tasks on every core: the CSVs' number
+        // formatting and the figures are a third of a study's instructions. The files are listed
+        // in the order of the tasks, whichever finishes first.
         let io = |p: &Path, e: std::io::Error| ToolError(format!("cannot write `{}`: {e}", p.display()));
-        let mut files = Vec::new();
-        for c in &self.cases {
-            let path = dir.join(format!("{}.csv", c.key));
-            std::fs::write(&path, csv(&c.trajectory, &self.revolute)).map_err(|e| io(&path, e))?;
-            files.push(path);
-        }
         let cases: Vec<(&str, &Trajectory)> = self.cases.iter().map(|c| (c.label, &c.trajectory)).collect();
-        let fig = |name: &str| dir.join(name);
-        let p = fig("fig3_joint_coordinates.svg");
-        crate::plots::joint_coordinates(&p, &cases, &self.revolute).map_err(ToolError)?;
-        files.push(p);
+        let cases = &cases;
+        let mut tasks: Vec<Task> = Vec::new();
+        for c in &self.cases {
+            tasks.push(Box::new(move || {
+                let path = dir.join(format!("{}.csv", c.key));
+                std::fs::write(&path, csv(&c.trajectory, &self.revolute)).map_err(|e| io(&path, e))?;
+                Ok(path)
+            }));
+        }
+        tasks.push(figure(dir, "fig3_joint_coordinates.svg".into(), |p| {
+            crate::plots::joint_coordinates(p, cases, &self.revolute)
+        }));
         if let Some(k) = self.tip {
-            let p = fig("fig4_tip_path.svg");
-            crate::plots::tip_path(&p, &cases, k, self.ellipse, self.height).map_err(ToolError)?;
-            files.push(p);
+            tasks.push(figure(dir, "fig4_tip_path.svg".into(), move |p| {
+                crate::plots::tip_path(p, cases, k, self.ellipse, self.height)
+            }));
         }
         for &j in &self.vibration_coordinates {
-            let p = fig(&format!("vibration_{}.svg", self.cases[0].trajectory.coordinates[j]));
-            crate::plots::vibration(&p, &cases, j, self.vibration_from, self.vibration_min_frequency, self.revolute[j])
-                .map_err(ToolError)?;
-            files.push(p);
+            let name = &self.cases[0].trajectory.coordinates[j];
+            let (from, min_f, revolute) = (self.vibration_from, self.vibration_min_frequency, self.revolute[j]);
+            tasks.push(figure(dir, format!("vibration_{name}.svg"), move |p| {
+                crate::plots::vibration(p, cases, j, from, min_f, revolute)
+            }));
             if self.cases.iter().any(|c| c.modes.is_some()) {
-                let p = fig(&format!("modes_{}.svg", self.cases[0].trajectory.coordinates[j]));
-                crate::plots::modes(&p, &self.cases, j, self.vibration_from).map_err(ToolError)?;
-                files.push(p);
+                tasks.push(figure(dir, format!("modes_{name}.svg"), move |p| {
+                    crate::plots::modes(p, &self.cases, j, from)
+                }));
             }
         }
-        let p = fig("torque_power.svg");
-        crate::plots::torque_and_power(&p, &cases, &self.revolute).map_err(ToolError)?;
-        files.push(p);
-        let p = fig("report.json");
-        let text = serde_json::to_string_pretty(&self.report()).map_err(|e| ToolError(e.to_string()))?;
-        std::fs::write(&p, text + "\n").map_err(|e| io(&p, e))?;
-        files.push(p);
-        Ok(files)
+        tasks
+            .push(figure(dir, "torque_power.svg".into(), |p| crate::plots::torque_and_power(p, cases, &self.revolute)));
+        tasks.push(Box::new(move || {
+            let p = dir.join("report.json");
+            let text = serde_json::to_string_pretty(&self.report()).map_err(|e| ToolError(e.to_string()))?;
+            std::fs::write(&p, text + "\n").map_err(|e| io(&p, e))?;
+            Ok(p)
+        }));
+        tasks.par_iter().map(|task| task()).collect()
     }
+}
+
+/// Writes one file of a study.
+type Task<'a> = Box<dyn Fn() -> Result<PathBuf, ToolError> + Send + Sync + 'a>;
+
+/// The task that draws the figure `name` into `dir`.
+fn figure<'a>(dir: &'a Path, name: String, draw: impl Fn(&Path) -> Result<(), String> + Send + Sync + 'a) -> Task<'a> {
+    Box::new(move || {
+        let p = dir.join(&name);
+        draw(&p).map_err(ToolError)?;
+        Ok(p)
+    })
 }
 
 /// Every recorded quantity at every step, one header row of plain names.
@@ -104,17 +125,31 @@ pub fn csv(tr: &Trajectory, revolute: &[bool]) -> String {
     let mut s = String::with_capacity(tr.len() * cols.len() * 14);
     s.push_str(&cols.iter().map(|c| c.0.as_str()).collect::<Vec<_>>().join(","));
     s.push('\n');
-    // Shortest round-trip digits by Ryu: a whole study writes a million numbers, and `{:e}`
-    // through `format!` was about 40 % of its instructions.
-    let mut digits = ryu::Buffer::new();
-    for i in 0..tr.len() {
-        for (k, c) in cols.iter().enumerate() {
-            if k > 0 {
-                s.push(',');
+    // Shortest round-trip digits by Zmij (Ryu's output, but `e+` before a positive exponent,
+    // in about 0.6 of Ryu's time): a whole study writes two million numbers, and `{:e}`
+    // through `format!` was about 40 % of its instructions. Blocks of rows are formatted on
+    // every core (one file was the longest task of a study's output) and joined in order.
+    const ROWS: usize = 1024;
+    let blocks: Vec<String> = (0..tr.len().div_ceil(ROWS))
+        .into_par_iter()
+        .map(|b| {
+            let rows = b * ROWS..tr.len().min((b + 1) * ROWS);
+            let mut s = String::with_capacity(rows.len() * cols.len() * 14);
+            let mut digits = zmij::Buffer::new();
+            for i in rows {
+                for (k, c) in cols.iter().enumerate() {
+                    if k > 0 {
+                        s.push(',');
+                    }
+                    s.push_str(digits.format(c.2[i]));
+                }
+                s.push('\n');
             }
-            s.push_str(digits.format(c.2[i]));
-        }
-        s.push('\n');
+            s
+        })
+        .collect();
+    for block in blocks {
+        s.push_str(&block);
     }
     s
 }

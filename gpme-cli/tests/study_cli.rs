@@ -67,11 +67,19 @@ fn simulate_writes_every_file_of_the_study() {
     }
     let rows: Vec<&str> = lines.collect();
     assert_eq!(rows.len(), 6001, "one row per step and the end state");
+    // The rows are formatted in blocks on several threads: they must come back in time order.
+    let t: Vec<f64> = rows.iter().map(|r| r.split(',').next().unwrap().parse().unwrap()).collect();
+    assert!(t.windows(2).all(|w| w[0] < w[1]), "rows out of time order");
     let last: Vec<f64> = rows[6000].split(',').map(|v| v.parse().unwrap()).collect();
     assert!((last[0] - 0.6).abs() < 1e-12 && last.iter().all(|v| v.is_finite()));
     let report: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     assert_eq!(report["cases"].as_array().unwrap().len(), 2);
+    // The cases run on threads of their own and are reported in the order they are declared.
+    assert_eq!(
+        (report["cases"][0]["case"].as_str(), report["cases"][1]["case"].as_str()),
+        (Some("friction"), Some("nofriction"))
+    );
     assert_eq!(report["cases"][0]["completed"], true);
     // Friction damps the vibration of link 3: the paper's observation, as a number.
     let amp = |k: usize| report["cases"][k]["vibration"][0]["amplitude"].as_f64().unwrap();

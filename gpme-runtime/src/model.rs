@@ -148,8 +148,10 @@ pub struct UnknownParam;
 
 /// The dynamics of a serial chain with `N` coordinates and `M` programmed constraints.
 ///
-/// All methods write into caller-owned fixed-size arrays and never allocate.
-pub trait Model<const N: usize, const M: usize> {
+/// All methods write into caller-owned fixed-size arrays and never allocate. A model is plain
+/// data read through `&self`, so it is `Sync`: a study runs its friction cases on threads that
+/// share it.
+pub trait Model<const N: usize, const M: usize>: Sync {
     fn info(&self) -> &'static ModelInfo;
     /// Sets a parameter by name.
     fn set_param(&mut self, name: &str, value: f64) -> Result<(), UnknownParam>;

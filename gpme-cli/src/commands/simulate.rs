@@ -9,6 +9,7 @@ use gpme::runtime::{
     Stabilization, VecRecorder,
 };
 use gpme::runtime::{Settings, TimeLaw};
+use rayon::prelude::*;
 
 use crate::analysis::{feasibility, vibration};
 use crate::limits::{Limits, Violation};
@@ -236,13 +237,14 @@ fn run_study<const N: usize, const M: usize, Mo: Model<N, M>>(
         Some(t) if t < 0.9 * settings.t_end => t,
         _ => settings.t_end / 2.0,
     });
-    let mut cases = Vec::new();
     let runs: &[(bool, &'static str, &'static str)] = match choice {
         FrictionChoice::On => &[(true, "friction", "with friction")],
         FrictionChoice::Off => &[(false, "nofriction", "without friction")],
         FrictionChoice::Both => &[(true, "friction", "with friction"), (false, "nofriction", "without friction")],
     };
-    for &(friction, key, label) in runs {
+    // The cases are independent: each on its own thread (a study is two of them, the machine
+    // this was written on has two cores). Only the first draws the progress bar.
+    let run_case = |index: usize, &(friction, key, label): &(bool, &'static str, &'static str)| {
         let problem =
             Problem { model, drives: setup.drives, friction: if friction { setup.lugre } else { None }, extra: () };
         let mut sim = Simulation::<N, M>::new(settings);
@@ -253,7 +255,7 @@ fn run_study<const N: usize, const M: usize, Mo: Model<N, M>>(
                 inner: &mut rec,
                 t_end: settings.t_end,
                 start,
-                enabled: opts.progress,
+                enabled: opts.progress && index == 0,
                 shown: false,
                 last: 0.0,
             };
@@ -279,7 +281,7 @@ fn run_study<const N: usize, const M: usize, Mo: Model<N, M>>(
         };
         let mut violations = travel_violations(info, &trajectory, opts.limits.as_ref());
         violations.extend(opts.limits.as_ref().map(|l| l.check(&trajectory)).unwrap_or_default());
-        cases.push(CaseResult {
+        Ok(CaseResult {
             key,
             label,
             feasibility: feasibility(&trajectory),
@@ -290,8 +292,9 @@ fn run_study<const N: usize, const M: usize, Mo: Model<N, M>>(
             max_friction_iterations: sim.max_friction_iterations,
             energy_balance_error: summary.energy_balance_error,
             wall_ms,
-        });
-    }
+        })
+    };
+    let cases = runs.par_iter().enumerate().map(|(i, run)| run_case(i, run)).collect::<Result<Vec<_>, _>>()?;
     let param = |n: &str| model.param(n);
     let (ellipse, height) =
         if info.constraints.contains(&"ellipse") { (param("a").zip(param("b")), param("z_a")) } else { (None, None) };
