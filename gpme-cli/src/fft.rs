@@ -37,13 +37,14 @@ impl Fft {
     }
 
     /// The transform of the real `x` zero-padded to [`Fft::size`], into `(re, im)`. When `x`
-    /// fills at most `1 / 2^k` of the transform (a spectrum pads its window 8-fold), every block
+    /// fills at most `1 / 2^k` of the transform (the short-time spectrum pads its windows
+    /// 8-fold), every block
     /// of `2^k` after the bit reversal holds one sample and zeros, and the first `k` stages
     /// would only copy it across the block: they are not run (the result is the same, up to the
     /// sign of zeros).
     pub(crate) fn run_padded(&self, x: &[f64], re: &mut [f64], im: &mut [f64]) {
         let n = self.size();
-        debug_assert!(re.len() == n && im.len() == n && x.len() <= n);
+        assert!(re.len() == n && im.len() == n && x.len() <= n, "{} samples into a transform of {n}", x.len());
         let used = x.len().next_power_of_two();
         let (block, bits) = (n / used, used.trailing_zeros());
         for (i, (re, im)) in re.chunks_exact_mut(block).zip(im.chunks_exact_mut(block)).enumerate() {
@@ -91,8 +92,8 @@ mod tests {
 
     #[test]
     fn skipping_the_copying_stages_changes_nothing() {
-        for (len, n) in [(1000, 8192), (5, 64), (33, 64), (1, 8), (0, 4)] {
-            let x: Vec<f64> = (0..len).map(|i| (0.37 * i as f64).sin() + 0.1 * (i % 7) as f64).collect();
+        for (len, n) in [(1000, 8192), (5, 64), (33, 64), (1, 8), (0, 4), (1, 1), (2, 2), (1, 2)] {
+            let x: Vec<f64> = (0..len).map(|i| 1.0 + (0.37 * i as f64).sin() + 0.1 * (i % 7) as f64).collect();
             let mut padded = x.clone();
             padded.resize(n, 0.0);
             let fft = Fft::new(n);
@@ -115,8 +116,8 @@ mod tests {
 
     #[test]
     fn the_fft_is_the_discrete_fourier_transform() {
-        for (len, n) in [(64, 64), (20, 64), (3, 32)] {
-            let x: Vec<f64> = (0..len).map(|i| (0.37 * i as f64).sin() + 0.1 * (i % 7) as f64).collect();
+        for (len, n) in [(64, 64), (20, 64), (3, 32), (1, 8), (1, 1), (2, 2)] {
+            let x: Vec<f64> = (0..len).map(|i| 1.0 + (0.37 * i as f64).sin() + 0.1 * (i % 7) as f64).collect();
             let (mut re, mut im) = (vec![0.0; n], vec![0.0; n]);
             Fft::new(n).run_padded(&x, &mut re, &mut im);
             for k in 0..n {

@@ -63,7 +63,7 @@ impl Study {
     fn write_files(&self, dir: &Path) -> Result<Vec<PathBuf>, ToolError> {
         // Each file is written by a task of its own, the tasks on every core: the CSVs' number
         // formatting and the figures are a third of a study's instructions. The files are listed
-        // in the order of the tasks, whichever finishes first.
+        // in the order of the tasks, not of their finishing.
         let io = |p: &Path, e: std::io::Error| ToolError(format!("cannot write `{}`: {e}", p.display()));
         let cases: Vec<(&str, &Trajectory)> = self.cases.iter().map(|c| (c.label, &c.trajectory)).collect();
         let cases = &cases;
@@ -103,7 +103,9 @@ impl Study {
             std::fs::write(&p, text + "\n").map_err(|e| io(&p, e))?;
             Ok(p)
         }));
-        tasks.par_iter().map(|task| task()).collect()
+        // In order first, so that of two failing tasks the first listed is reported.
+        let written: Vec<_> = tasks.par_iter().map(|task| task()).collect();
+        written.into_iter().collect()
     }
 }
 
@@ -119,37 +121,47 @@ fn figure<'a>(dir: &'a Path, name: String, draw: impl Fn(&Path) -> Result<(), St
     })
 }
 
-/// Every recorded quantity at every step, one header row of plain names.
+/// Every recorded quantity at every step, one header row of plain names; blocks of rows are
+/// formatted on every core (one file was the longest task of a study's output).
 pub fn csv(tr: &Trajectory, revolute: &[bool]) -> String {
+    csv_with(tr, revolute, true)
+}
+
+/// [`csv`] on the calling thread alone: for a sweep's case, whose wall time is measured and which
+/// runs in a pool where waiting for blocks would let the thread take up another case meanwhile.
+pub fn csv_on_this_thread(tr: &Trajectory, revolute: &[bool]) -> String {
+    csv_with(tr, revolute, false)
+}
+
+fn csv_with(tr: &Trajectory, revolute: &[bool], parallel: bool) -> String {
     let cols = tr.columns(revolute);
     let mut s = String::with_capacity(tr.len() * cols.len() * 14);
     s.push_str(&cols.iter().map(|c| c.0.as_str()).collect::<Vec<_>>().join(","));
     s.push('\n');
     // Shortest round-trip digits by Zmij (Ryu's output, but `e+` before a positive exponent,
     // in about 0.6 of Ryu's time): a whole study writes two million numbers, and `{:e}`
-    // through `format!` was about 40 % of its instructions. Blocks of rows are formatted on
-    // every core (one file was the longest task of a study's output) and joined in order.
+    // through `format!` was about 40 % of its instructions.
     const ROWS: usize = 1024;
-    let blocks: Vec<String> = (0..tr.len().div_ceil(ROWS))
-        .into_par_iter()
-        .map(|b| {
-            let rows = b * ROWS..tr.len().min((b + 1) * ROWS);
-            let mut s = String::with_capacity(rows.len() * cols.len() * 14);
-            let mut digits = zmij::Buffer::new();
-            for i in rows {
-                for (k, c) in cols.iter().enumerate() {
-                    if k > 0 {
-                        s.push(',');
-                    }
-                    s.push_str(digits.format(c.2[i]));
+    let block = |b: usize| {
+        let rows = b * ROWS..tr.len().min((b + 1) * ROWS);
+        let mut s = String::with_capacity(rows.len() * cols.len() * 14);
+        let mut digits = zmij::Buffer::new();
+        for i in rows {
+            for (k, c) in cols.iter().enumerate() {
+                if k > 0 {
+                    s.push(',');
                 }
-                s.push('\n');
+                s.push_str(digits.format(c.2[i]));
             }
-            s
-        })
-        .collect();
-    for block in blocks {
-        s.push_str(&block);
+            s.push('\n');
+        }
+        s
+    };
+    let blocks = 0..tr.len().div_ceil(ROWS);
+    let blocks: Vec<String> =
+        if parallel { blocks.into_par_iter().map(block).collect() } else { blocks.map(block).collect() };
+    for b in blocks {
+        s.push_str(&b);
     }
     s
 }

@@ -2,6 +2,8 @@
 //! cases, analyse them, and (for `check`) judge them against limits.
 
 use std::io::IsTerminal;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
 use std::time::Instant;
 
 use gpme::runtime::{
@@ -72,40 +74,67 @@ impl Options {
     }
 }
 
-/// Draws a bar on stderr while a long run goes on.
-struct Progress<'a, R> {
-    inner: &'a mut R,
+/// The progress of a study's cases, which run at the same time: one bar for all of them, at
+/// the time the slowest has reached, drawn by whichever case records when a redraw is due.
+struct Bar {
+    /// Each case's time reached, as `f64` bits.
+    reached: Vec<AtomicU64>,
     t_end: f64,
     start: Instant,
     enabled: bool,
-    shown: bool,
-    last: f64,
+    /// Whether the bar is on screen, and when it was last drawn (s since `start`).
+    drawn: Mutex<(bool, f64)>,
+}
+
+impl Bar {
+    fn new(cases: usize, t_end: f64, enabled: bool) -> Bar {
+        let reached = (0..cases).map(|_| AtomicU64::new(0f64.to_bits())).collect();
+        Bar { reached, t_end, start: Instant::now(), enabled, drawn: Mutex::new((false, 0.0)) }
+    }
+
+    fn reach(&self, case: usize, t: f64) {
+        if !self.enabled {
+            return;
+        }
+        self.reached[case].store(t.to_bits(), Ordering::Relaxed);
+        let Ok(mut drawn) = self.drawn.try_lock() else { return };
+        let el = self.start.elapsed().as_secs_f64();
+        let t = self.reached.iter().map(|r| f64::from_bits(r.load(Ordering::Relaxed))).fold(f64::INFINITY, f64::min);
+        // Only once the study has taken 0.25 s and is expected to take over a second in all.
+        let expected = if t > 0.0 { el * self.t_end / t } else { 0.0 };
+        if el > 0.25 && expected > 1.0 && el - drawn.1 > 0.1 {
+            let frac = (t / self.t_end).clamp(0.0, 1.0);
+            let filled = (frac * 30.0) as usize;
+            eprint!("\r  [{}{}] {:5.1}%  t = {:.3} s", "#".repeat(filled), " ".repeat(30 - filled), frac * 100.0, t);
+            *drawn = (true, el);
+        }
+    }
+
+    /// A case that stopped early no longer holds the bar back.
+    fn finish(&self, case: usize) {
+        self.reached[case].store(self.t_end.to_bits(), Ordering::Relaxed);
+    }
+}
+
+impl Drop for Bar {
+    fn drop(&mut self) {
+        if self.drawn.get_mut().is_ok_and(|d| d.0) {
+            eprint!("\r{}\r", " ".repeat(60));
+        }
+    }
+}
+
+/// Passes every sample on, and tells the bar how far case `case` has come.
+struct Progress<'a, R> {
+    inner: &'a mut R,
+    bar: &'a Bar,
+    case: usize,
 }
 
 impl<const N: usize, const M: usize, R: Recorder<N, M>> Recorder<N, M> for Progress<'_, R> {
     fn record(&mut self, model: &dyn Model<N, M>, s: &Sample<N, M>) {
         self.inner.record(model, s);
-        if !self.enabled {
-            return;
-        }
-        let el = self.start.elapsed().as_secs_f64();
-        // Only once the run has taken 0.25 s and is expected to take over a second in all.
-        let expected = if s.t > 0.0 { el * self.t_end / s.t } else { 0.0 };
-        if el > 0.25 && expected > 1.0 && el - self.last > 0.1 {
-            let frac = (s.t / self.t_end).clamp(0.0, 1.0);
-            let filled = (frac * 30.0) as usize;
-            eprint!("\r  [{}{}] {:5.1}%  t = {:.3} s", "#".repeat(filled), " ".repeat(30 - filled), frac * 100.0, s.t);
-            self.shown = true;
-            self.last = el;
-        }
-    }
-}
-
-impl<R> Drop for Progress<'_, R> {
-    fn drop(&mut self) {
-        if self.shown {
-            eprint!("\r{}\r", " ".repeat(60));
-        }
+        self.bar.reach(self.case, s.t);
     }
 }
 
@@ -243,24 +272,16 @@ fn run_study<const N: usize, const M: usize, Mo: Model<N, M>>(
         FrictionChoice::Both => &[(true, "friction", "with friction"), (false, "nofriction", "without friction")],
     };
     // The cases are independent: each on its own thread (a study is two of them, the machine
-    // this was written on has two cores). Only the first draws the progress bar.
+    // this was written on has two cores), one progress bar for both.
+    let bar = Bar::new(runs.len(), settings.t_end, opts.progress);
     let run_case = |index: usize, &(friction, key, label): &(bool, &'static str, &'static str)| {
         let problem =
             Problem { model, drives: setup.drives, friction: if friction { setup.lugre } else { None }, extra: () };
         let mut sim = Simulation::<N, M>::new(settings);
         let mut rec = VecRecorder::default();
         let start = Instant::now();
-        let outcome = {
-            let mut progress = Progress {
-                inner: &mut rec,
-                t_end: settings.t_end,
-                start,
-                enabled: opts.progress && index == 0,
-                shown: false,
-                last: 0.0,
-            };
-            sim.run(&problem, initial, &mut progress)
-        };
+        let outcome = sim.run(&problem, initial, &mut Progress { inner: &mut rec, bar: &bar, case: index });
+        bar.finish(index);
         let wall_ms = start.elapsed().as_secs_f64() * 1e3;
         let stopped = outcome.err().map(|e| e.to_string());
         if rec.samples.is_empty() {
@@ -294,7 +315,10 @@ fn run_study<const N: usize, const M: usize, Mo: Model<N, M>>(
             wall_ms,
         })
     };
-    let cases = runs.par_iter().enumerate().map(|(i, run)| run_case(i, run)).collect::<Result<Vec<_>, _>>()?;
+    // Collected in order first, so that of two failing cases the first declared is reported.
+    let cases: Vec<_> = runs.par_iter().enumerate().map(|(i, run)| run_case(i, run)).collect();
+    drop(bar);
+    let cases = cases.into_iter().collect::<Result<Vec<_>, _>>()?;
     let param = |n: &str| model.param(n);
     let (ellipse, height) =
         if info.constraints.contains(&"ellipse") { (param("a").zip(param("b")), param("z_a")) } else { (None, None) };

@@ -202,7 +202,7 @@ impl Plan {
                 let case = &study.cases[0];
                 if let Some(dir) = &self.save_runs {
                     let path = dir.join(format!("case_{id}.csv"));
-                    std::fs::write(&path, crate::output::csv(&case.trajectory, &study.revolute))
+                    std::fs::write(&path, crate::output::csv_on_this_thread(&case.trajectory, &study.revolute))
                         .map_err(|e| ToolError(format!("cannot write `{}`: {e}", path.display())))?;
                 }
                 self.cells(case, &mut row);
