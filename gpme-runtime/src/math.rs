@@ -1,4 +1,5 @@
-//! Float functions for generated code: `std` when it is there, `libm` under `no_std`.
+//! Float functions for generated code: `std` when it is there, `libm` under `no_std`; `sin_cos`,
+//! which every joint angle goes through, from `libm` in both (see [`sin_cos`]).
 //!
 //! Generated code calls these by absolute path so that one expansion works in both settings.
 
