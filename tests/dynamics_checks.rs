@@ -228,7 +228,8 @@ fn time_dependent_constraint_terms_match_finite_differences() {
     }
 }
 
-/// `f0 + f1 qdd` reproduces the Newton-Euler joint forces.
+/// `f0 + f1 qdd` reproduces the Newton-Euler joint forces; the one-pass
+/// `terms_and_joint_force_map` gives what `terms` and `joint_force_map` give apart.
 fn check_force_map<const N: usize, const M: usize>(model: &impl Model<N, M>, seed: u64) {
     let mut rng = Rng::new(seed);
     for _ in 0..50 {
@@ -237,6 +238,19 @@ fn check_force_map<const N: usize, const M: usize>(model: &impl Model<N, M>, see
         let qdd: [f64; N] = arr(&rng.vec(N, -5.0, 5.0));
         let (mut f0, mut f1) = ([[0.0; 3]; N], [[[0.0; N]; 3]; N]);
         model.joint_force_map(&q, &qd, &mut f0, &mut f1);
+        let (mut terms, mut both) = (Terms::<N, M>::default(), Terms::<N, M>::default());
+        model.terms(&q, &qd, 0.3, &mut terms);
+        let (mut g0, mut g1) = ([[0.0; 3]; N], [[[0.0; N]; 3]; N]);
+        model.terms_and_joint_force_map(&q, &qd, 0.3, &mut both, &mut g0, &mut g1);
+        let flat = |t: &Terms<N, M>| -> Vec<f64> {
+            let rows = t.mass.iter().flatten().chain(t.a.iter().flatten());
+            rows.chain(&t.coriolis).chain(&t.gravity).chain(&t.b).copied().collect()
+        };
+        assert!(rel_diff(&flat(&both), &flat(&terms)) < 1e-13, "terms in one pass with the force map");
+        let map = |f0: &[[f64; 3]; N], f1: &[[[f64; N]; 3]; N]| -> Vec<f64> {
+            f0.iter().flatten().chain(f1.iter().flatten().flatten()).copied().collect()
+        };
+        assert!(rel_diff(&map(&g0, &g1), &map(&f0, &f1)) < 1e-13, "the force map in one pass with the terms");
         let mut w = [gpme::Wrench::default(); N];
         model.joint_wrenches(&q, &qd, &qdd, &mut w);
         for i in 0..N {

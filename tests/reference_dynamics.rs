@@ -67,7 +67,9 @@ fn rk4_converges_with_order_four() {
 }
 
 /// With `sigma0 = sigma1 = sigma2 = 0`, eq. (7) gives `mu = 0` whatever the bristle does, so the
-/// motion is the frictionless one exactly; but LuGre still runs: eq. (6) reduces to
+/// motion is the frictionless one (to rounding: a stage with friction takes M, h and g from the
+/// pass that also gives the joint-force map, whose sums are grouped otherwise); every friction
+/// force is exactly zero. LuGre still runs: eq. (6) reduces to
 /// `zdot = qd`, so `z(t) = q(t) - q(0)`, and the friction loop still computes every joint's
 /// normal force, which must be Newton-Euler's at the frictionless motion.
 #[test]
@@ -84,9 +86,11 @@ fn lugre_with_zero_sigmas_gives_the_frictionless_trajectory_exactly() {
     assert!(a.outcome.is_ok() && b.outcome.is_ok());
     assert_eq!(a.recorder.samples.len(), b.recorder.samples.len());
     let q0 = a.recorder.samples[0].q;
-    let mut travelled = 0.0f64;
+    let (mut travelled, mut apart) = (0.0f64, 0.0f64);
     for (x, y) in a.recorder.samples.iter().zip(&b.recorder.samples) {
-        assert_eq!((x.q, x.qd, x.qdd), (y.q, y.qd, y.qdd), "t = {}", x.t);
+        let motion = |s: &gpme::runtime::Sample<4, 2>| [s.q, s.qd, s.qdd].concat();
+        apart = apart.max(rel_diff(&motion(x), &motion(y)));
+        assert!(apart < 1e-12, "t = {}: {:?} vs {:?}", x.t, motion(x), motion(y));
         assert!(x.friction.iter().all(|f| *f == 0.0));
         assert!(x.friction_iterations >= 1, "t = {}: the friction loop did not run", x.t);
         for j in 0..4 {
@@ -114,6 +118,7 @@ fn lugre_with_zero_sigmas_gives_the_frictionless_trajectory_exactly() {
         travelled = travelled.max(x.z.iter().fold(0.0f64, |m, z| m.max(z.abs())));
     }
     assert!(travelled > 0.1, "the bristles never moved: {travelled}");
+    eprintln!("zero-sigma friction vs frictionless: largest relative difference {apart:.1e}");
 }
 
 /// `x` within a factor `f` of the README's figure `quoted`.

@@ -32,3 +32,15 @@ fn operation_counts_stay_within_their_budgets() {
     // The goal for the Puma's M, h and g is 600; today's 720 is held so that it does not grow.
     assert!(ops(&gpme_models::puma560::INFO, "terms") <= 720);
 }
+
+/// A stage with friction takes the terms and the joint-force map from one generated function;
+/// it is worth having only while the two share work.
+#[test]
+fn the_terms_and_the_joint_force_map_share_their_work() {
+    for info in [&gpme_models::paper_4link::INFO, &gpme_models::puma560::INFO, &gpme_models::panda::INFO] {
+        let (terms, map) = (ops(info, "terms"), ops(info, "joint_force_map"));
+        let both = ops(info, "terms_and_joint_force_map");
+        eprintln!("{}: terms {terms} + joint_force_map {map} = {} -> {both} in one pass", info.name, terms + map);
+        assert!(both < terms + map, "{}: {both} against {terms} + {map}", info.name);
+    }
+}

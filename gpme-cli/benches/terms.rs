@@ -100,7 +100,7 @@ fn paper_run(c: &mut Criterion) {
     g.finish();
 }
 
-/// One right-hand side of eq. (12) (`Simulation::evaluate`) on the states of the paper's run (its
+/// One right-hand side of eq. (12) as integration computes it (`Simulation::stage`) on the states of the paper's run (its
 /// first 2 000 steps with friction, in order, so the friction loop starts warm as at a step's
 /// first stage), without and with friction: what `gpme bench` reports as `stage_ns` and
 /// `stage_friction_ns`.
@@ -123,7 +123,7 @@ fn stage(c: &mut Criterion) {
             b.iter(|| {
                 let x = &states[k % states.len()];
                 k += 1;
-                black_box(sim.evaluate(&p, black_box(x)).unwrap())
+                black_box(sim.stage(&p, black_box(x)).unwrap())
             })
         });
     }

@@ -56,6 +56,7 @@ pub fn factor_kdc<const N: usize, const M: usize>(a: &[[f64; N]; M], split: Spli
     kdc_of(a, &dependent)
 }
 
+#[inline(always)]
 fn kdc_of<const N: usize, const M: usize>(a: &[[f64; N]; M], dependent: &[usize; M]) -> Result<Lu<M>, Singular> {
     let mut kdc = [[0.0; M]; M];
     for k in 0..M {
@@ -79,6 +80,7 @@ pub fn velocity_map<const N: usize, const M: usize>(
 /// The split as fixed-size arrays, the first `N - M` entries of `independent` used, so that every
 /// loop over it has a trip count known when the sizes are, and unrolls; `None` unless it names
 /// `N - M` independent and `M` dependent coordinates, each of the `N` once.
+#[inline(always)]
 fn fixed_split<const N: usize, const M: usize>(split: Split) -> Option<([usize; N], [usize; M])> {
     let n = N.saturating_sub(M);
     if split.independent.len() != n || split.dependent.len() != M {
@@ -99,6 +101,7 @@ fn fixed_split<const N: usize, const M: usize>(split: Split) -> Option<([usize; 
 }
 
 /// `K_dc` factorised, and `D`, over a split of fixed size ([`fixed_split`]).
+#[inline(always)]
 fn kdc_and_velocity_map<const N: usize, const M: usize>(
     a: &[[f64; N]; M],
     independent: &[usize; N],
@@ -148,6 +151,7 @@ pub enum GpmeError {
 }
 
 impl<const N: usize, const M: usize> Gpme<N, M> {
+    #[inline(always)]
     pub fn assemble(terms: &Terms<N, M>, split: Split) -> Result<Gpme<N, M>, GpmeError> {
         let n = N.saturating_sub(M);
         let (independent, dependent) = fixed_split::<N, M>(split).ok_or(GpmeError::Split)?;
@@ -199,6 +203,7 @@ impl<const N: usize, const M: usize> Gpme<N, M> {
 
     /// What a solve needs of the bias `b` alone, for a loop that re-solves with one `b` and
     /// new forces (the friction loop): `c = -K_dc^-1 b` and `T' M c`.
+    #[inline(always)]
     pub fn bias(&self, b: &[f64; M]) -> Bias<N, M> {
         let mut c = [0.0; M];
         for k in 0..M {
@@ -224,6 +229,7 @@ impl<const N: usize, const M: usize> Gpme<N, M> {
     }
 
     /// `qdd` for forces `f` and a prepared bias ([`Gpme::bias`]).
+    #[inline(always)]
     pub fn solve_with(&self, f: &[f64; N], bias: &Bias<N, M>) -> [f64; N] {
         let n = N.saturating_sub(M);
         // T' (f - M c) over the independent coordinates, then the reduced system.

@@ -47,5 +47,5 @@ pub use model::{
 pub use record::VecRecorder;
 pub use record::{PointMotion, Recorder, Sample, Summary};
 pub use simulate::{consistent_initial_state, Form, Problem, Settings, SimError, Simulation, Stabilization};
-pub use state::{RightHandSide, State};
+pub use state::{RightHandSide, Stage, State};
 pub use time_law::{NotALawParam, PathParameter, TimeLaw, TimeLawError};

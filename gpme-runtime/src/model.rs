@@ -194,6 +194,20 @@ pub trait Model<const N: usize, const M: usize>: Sync {
     /// `force_i = f0[i] + f1[i] qdd`. Newton-Euler is linear in `qdd`, so a loop that varies
     /// only `qdd` (the friction loop) evaluates this once per state.
     fn joint_force_map(&self, q: &[f64; N], qd: &[f64; N], f0: &mut [[f64; 3]; N], f1: &mut [[[f64; N]; 3]; N]);
+    /// [`Model::terms`] and [`Model::joint_force_map`] at one state, what a stage with friction
+    /// needs; generated models compute both in one pass, sharing what they have in common.
+    fn terms_and_joint_force_map(
+        &self,
+        q: &[f64; N],
+        qd: &[f64; N],
+        t: f64,
+        out: &mut Terms<N, M>,
+        f0: &mut [[f64; 3]; N],
+        f1: &mut [[[f64; N]; 3]; N],
+    ) {
+        self.terms(q, qd, t, out);
+        self.joint_force_map(q, qd, f0, f1);
+    }
     /// Joint wrenches by Newton-Euler at `(q, qd, qdd)` with gravity.
     fn joint_wrenches(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], out: &mut [Wrench; N]);
 }

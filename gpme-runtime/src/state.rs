@@ -31,3 +31,21 @@ pub struct RightHandSide<const N: usize, const M: usize> {
     pub bias: [f64; M],
     pub friction_iterations: usize,
 }
+
+impl<const N: usize, const M: usize> RightHandSide<N, M> {
+    /// What an RK4 stage reads of it.
+    pub fn stage(&self) -> Stage<N> {
+        Stage { qdd: self.qdd, zdot: self.zdot, normal_force: self.normal_force }
+    }
+}
+
+/// The part of a right-hand side that integration reads: the derivatives, and the normal forces
+/// that start the next stage's friction loop. [`Simulation::stage`](crate::Simulation::stage)
+/// computes only this, for the stages no recorder sees (three of RK4's four, and all four when
+/// nothing is recorded), so it does not copy `M, h, g, A, b` out of every stage.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stage<const N: usize> {
+    pub qdd: [f64; N],
+    pub zdot: [f64; N],
+    pub normal_force: [f64; N],
+}

@@ -23,8 +23,8 @@ pub struct BenchResult {
     pub full_run_ms: f64,
     /// The friction loop's mean iterations per stage in that run (0 without friction data).
     pub friction_iterations_per_stage: f64,
-    /// One right-hand side of eq. (12) (`Simulation::evaluate`) on the states of the model's
-    /// run, without and with friction (`None` without friction data).
+    /// One right-hand side of eq. (12) as integration computes it (`Simulation::stage`) on the
+    /// states of the model's run, without and with friction (`None` without friction data).
     pub stage_ns: f64,
     pub stage_friction_ns: Option<f64>,
     /// `None` for a model file (it has no parameter to sweep) or with `--sweep-cases 0`.
@@ -114,9 +114,10 @@ fn full_run_ms<const N: usize, const M: usize>(
     Ok((median(runs), iterations))
 }
 
-/// Median ns of one right-hand side over the recorded states of the model's run (its first
-/// 2 000 steps, in order, so the friction loop starts warm from the step before as it does at a
-/// step's first stage), without and with friction.
+/// Median ns of one right-hand side as integration computes it ([`Simulation::stage`]) over the
+/// recorded states of the model's run (its first 2 000 steps, in order, so the friction loop
+/// starts warm from the step before as it does at a step's first stage), without and with
+/// friction.
 fn stage_ns<const N: usize, const M: usize>(
     model: &impl Model<N, M>,
     setup: &Setup<N>,
@@ -137,7 +138,7 @@ fn stage_ns<const N: usize, const M: usize>(
             let mut sim = Simulation::<N, M>::new(settings);
             let start = Instant::now();
             for x in &states {
-                let e = sim.evaluate(&p, std::hint::black_box(x)).map_err(|e| ToolError(e.to_string()))?;
+                let e = sim.stage(&p, std::hint::black_box(x)).map_err(|e| ToolError(e.to_string()))?;
                 std::hint::black_box(&e);
             }
             runs.push(start.elapsed().as_secs_f64() * 1e9 / states.len() as f64);

@@ -1,15 +1,22 @@
 //! The friction loop. LuGre friction (eq. 7-8) is proportional to each joint's normal force
 //! `f_n`, which Newton-Euler gives from `qdd`, which eq. (12) gives from the friction: a fixed
 //! point in `f_n`. Every iteration re-solves eq. (12) for new forces only (the factorisation is
-//! kept by the caller), and gets `f_n` from the generated affine joint-force map, evaluated once
-//! per state because Newton-Euler is linear in `qdd`.
+//! kept by the caller), and gets `f_n` from the generated affine joint-force map, which the
+//! caller evaluates once per state (with the terms, in one pass) because Newton-Euler is linear
+//! in `qdd`.
 
 use super::error::FRICTION_TREND_WINDOW;
 use super::{finite, Settings, SimError};
 use crate::gpme;
 use crate::lugre::LuGre;
 use crate::state::State;
-use crate::Model;
+
+/// The joint forces as an affine map of `qdd` at one state ([`crate::Model::joint_force_map`]):
+/// `force_j = f0[j] + f1[j] qdd`.
+pub(super) struct ForceMap<const N: usize> {
+    pub f0: [[f64; 3]; N],
+    pub f1: [[[f64; N]; 3]; N],
+}
 
 /// The fixed point the loop found.
 #[derive(Clone, Copy, Debug)]
@@ -24,8 +31,8 @@ pub(super) struct Resolved<const N: usize> {
 /// Iterates from the normal forces `warm` (the last stage's, which are close) until no `f_n`
 /// changes by more than `settings.friction_tolerance * (1 + |f_n|)`. `mu` are the LuGre
 /// coefficients at `s`, which do not depend on `f_n`; `solve` gives `qdd` for friction forces.
-pub(super) fn resolve<const N: usize, const M: usize, Mo: Model<N, M>>(
-    model: &Mo,
+pub(super) fn resolve<const N: usize>(
+    map: &ForceMap<N>,
     s: &State<N>,
     lugre: &[LuGre; N],
     mu: &[f64; N],
@@ -33,8 +40,7 @@ pub(super) fn resolve<const N: usize, const M: usize, Mo: Model<N, M>>(
     settings: &Settings,
     solve: impl Fn(&[f64; N]) -> Result<[f64; N], SimError<N>>,
 ) -> Result<Resolved<N>, SimError<N>> {
-    let (mut force0, mut force1) = ([[0.0; 3]; N], [[[0.0; N]; 3]; N]);
-    model.joint_force_map(&s.q, &s.qd, &mut force0, &mut force1);
+    let (force0, force1) = (&map.f0, &map.f1);
     let mut friction = [0.0; N];
     let mut normal = warm;
     let mut iterations = 0;

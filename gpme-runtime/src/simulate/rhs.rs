@@ -5,12 +5,24 @@
 //! The warm start of that loop is the only thing kept between calls, which is why this is a
 //! method of the workspace [`Simulation`] rather than a free function.
 
+use super::friction::{self, ForceMap};
 use super::stabilize::baumgarte_bias;
-use super::{finite, friction, Form, Problem, SimError, Simulation, Stabilization};
+use super::{finite, Form, Problem, SimError, Simulation, Stabilization};
 use crate::drive::Forces;
 use crate::gpme::{self, Gpme, Split};
-use crate::state::{RightHandSide, State};
+use crate::state::{RightHandSide, Stage, State};
 use crate::{Model, Terms};
+
+/// A right-hand side but for the terms, which the caller holds.
+struct Solved<const N: usize, const M: usize> {
+    qdd: [f64; N],
+    zdot: [f64; N],
+    friction: [f64; N],
+    normal_force: [f64; N],
+    applied: [f64; N],
+    bias: [f64; M],
+    iterations: usize,
+}
 
 impl<const N: usize, const M: usize> Simulation<N, M> {
     /// The right-hand side at `s`: `qdd` from eq. (12) with friction resolved by fixed-point
@@ -20,11 +32,57 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         p: &Problem<Mo, E, N>,
         s: &State<N>,
     ) -> Result<RightHandSide<N, M>, SimError<N>> {
+        let mut terms = Terms::<N, M>::default();
+        let r = self.solve(p, s, &mut terms)?;
+        Ok(RightHandSide {
+            terms,
+            qdd: r.qdd,
+            zdot: r.zdot,
+            friction: r.friction,
+            normal_force: r.normal_force,
+            applied: r.applied,
+            bias: r.bias,
+            friction_iterations: r.iterations,
+        })
+    }
+
+    /// What integration reads of [`Simulation::evaluate`] at `s`, computed the same way (the
+    /// same statistics and warm start), without copying out the terms and forces.
+    pub fn stage<Mo: Model<N, M>, E: Forces<N>>(
+        &mut self,
+        p: &Problem<Mo, E, N>,
+        s: &State<N>,
+    ) -> Result<Stage<N>, SimError<N>> {
+        let mut terms = Terms::<N, M>::default();
+        let r = self.solve(p, s, &mut terms)?;
+        Ok(Stage { qdd: r.qdd, zdot: r.zdot, normal_force: r.normal_force })
+    }
+
+    /// Inlined into both callers, so that what [`Simulation::stage`] does not return is not
+    /// stored.
+    #[inline(always)]
+    fn solve<Mo: Model<N, M>, E: Forces<N>>(
+        &mut self,
+        p: &Problem<Mo, E, N>,
+        s: &State<N>,
+        terms: &mut Terms<N, M>,
+    ) -> Result<Solved<N, M>, SimError<N>> {
         let model = p.model;
         let info = model.info();
         let split = Split { independent: info.independent, dependent: info.dependent };
-        let mut terms = Terms::<N, M>::default();
-        model.terms(&s.q, &s.qd, s.t, &mut terms);
+        // The friction loop needs the joint-force map at this state too: one pass gives both.
+        let friction = match &p.friction {
+            Some(lugre) => {
+                let mut map = ForceMap { f0: [[0.0; 3]; N], f1: [[[0.0; N]; 3]; N] };
+                model.terms_and_joint_force_map(&s.q, &s.qd, s.t, terms, &mut map.f0, &mut map.f1);
+                Some((lugre, map))
+            }
+            None => {
+                model.terms(&s.q, &s.qd, s.t, terms);
+                None
+            }
+        };
+        let terms = &*terms;
         let mut bias = terms.b;
         if let Stabilization::Baumgarte { alpha, beta } = self.settings.stabilization {
             baumgarte_bias(model, s, alpha, beta, &mut bias);
@@ -35,13 +93,13 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         }
         p.extra.add(s.t, &s.q, &s.qd, &mut applied);
         let (mut mu, mut zdot) = ([0.0; N], [0.0; N]);
-        if let Some(fr) = &p.friction {
+        if let Some((fr, _)) = &friction {
             for j in 0..N {
                 (mu[j], zdot[j]) = fr[j].coefficient(s.qd[j], s.z[j]);
             }
         }
         let gpme_sys = match self.settings.form {
-            Form::Projected => Some(Gpme::assemble(&terms, split).map_err(|reason| SimError::Singular {
+            Form::Projected => Some(Gpme::assemble(terms, split).map_err(|reason| SimError::Singular {
                 t: s.t,
                 stage_t: s.t,
                 reason,
@@ -58,15 +116,15 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             }
             match &projected {
                 Some((g, prepared)) => Ok(g.solve_with(&f, prepared)),
-                None => gpme::multiplier_form(&terms, &f, &bias)
+                None => gpme::multiplier_form(terms, &f, &bias)
                     .map(|(qdd, _)| qdd)
                     .map_err(|reason| SimError::Singular { t: s.t, stage_t: s.t, reason, last: *s }),
             }
         };
-        let (qdd, friction, normal, iterations) = match &p.friction {
+        let (qdd, friction, normal, iterations) = match &friction {
             None => (solve(&[0.0; N])?, [0.0; N], self.warm_normal_force, 0),
-            Some(fr) => {
-                let r = friction::resolve(model, s, fr, &mu, self.warm_normal_force, &self.settings, solve)?;
+            Some((fr, map)) => {
+                let r = friction::resolve(map, s, fr, &mu, self.warm_normal_force, &self.settings, solve)?;
                 (r.qdd, r.friction, r.normal_force, r.iterations)
             }
         };
@@ -77,15 +135,6 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         self.max_friction_iterations = self.max_friction_iterations.max(iterations);
         self.stages += 1;
         self.friction_iterations += iterations;
-        Ok(RightHandSide {
-            terms,
-            qdd,
-            zdot,
-            friction,
-            normal_force: normal,
-            applied,
-            bias,
-            friction_iterations: iterations,
-        })
+        Ok(Solved { qdd, zdot, friction, normal_force: normal, applied, bias, iterations })
     }
 }

@@ -6,7 +6,7 @@ use super::stabilize::project;
 use super::{finite, Problem, Settings, SimError, Stabilization};
 use crate::drive::Forces;
 use crate::record::{Recorder, Sample};
-use crate::state::{RightHandSide, State};
+use crate::state::{RightHandSide, Stage, State};
 use crate::Model;
 
 /// Workspace of a run: the warm start of the friction loop and the run's statistics. It owns
@@ -50,7 +50,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
     ) -> Result<(State<N>, RightHandSide<N, M>), SimError<N>> {
         check_time_law(p.model)?;
         let k1 = self.evaluate(p, &after_jump(p.model, s, self.settings.h))?;
-        let next = self.advance(p, s, &k1, self.settings.h)?;
+        let next = self.advance(p, s, &k1.stage(), self.settings.h)?;
         self.steps += 1;
         Ok((next, k1))
     }
@@ -61,10 +61,10 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         &mut self,
         p: &Problem<Mo, E, N>,
         s: &State<N>,
-        k1: &RightHandSide<N, M>,
+        k1: &Stage<N>,
         h: f64,
     ) -> Result<State<N>, SimError<N>> {
-        let stage = |d: &RightHandSide<N, M>, dqd: &[f64; N], c: f64| {
+        let stage = |d: &Stage<N>, dqd: &[f64; N], c: f64| {
             let mut x = *s;
             x.t = s.t + c;
             for j in 0..N {
@@ -79,7 +79,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         if let Some(b) = jump_within(p.model, s.t, h) {
             let mid = self.advance(p, s, k1, b - s.t)?;
             let rest = s.t + h - b;
-            let k1m = self.evaluate(p, &after_jump(p.model, &mid, rest)).map_err(|e| e.in_step_from(s))?;
+            let k1m = self.stage(p, &after_jump(p.model, &mid, rest)).map_err(|e| e.in_step_from(s))?;
             let mut next = self.advance(p, &mid, &k1m, rest).map_err(|e| e.in_step_from(s))?;
             next.t = s.t + h;
             return Ok(next);
@@ -100,16 +100,16 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         };
         let s2 = stage(k1, &s.qd, h / 2.0);
         self.warm_normal_force = ahead(&k1.normal_force, 0, 1);
-        let k2 = self.evaluate(p, &s2).map_err(in_step)?;
+        let k2 = self.stage(p, &s2).map_err(in_step)?;
         let s3 = stage(&k2, &s2.qd, h / 2.0);
-        let k3 = self.evaluate(p, &s3).map_err(in_step)?;
+        let k3 = self.stage(p, &s3).map_err(in_step)?;
         let mut s4 = stage(&k3, &s3.qd, h);
         // Ending at a jump, the last stage takes s'' from before it.
         if jump_at(p.model, s4.t, h) {
             s4.t -= 2.0 * jump_tolerance(s4.t, h);
         }
         self.warm_normal_force = ahead(&k3.normal_force, 2, 3);
-        let k4 = self.evaluate(p, &s4).map_err(in_step)?;
+        let k4 = self.stage(p, &s4).map_err(in_step)?;
         self.last_step_normal_force = Some(([k1.normal_force, k2.normal_force, k3.normal_force, k4.normal_force], h));
         s4.t = s.t + h;
         let mut next = *s;
@@ -157,19 +157,26 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         for k in 0..n {
             // The sample at `s` is recorded as soon as its right-hand side is known, so that a
             // failure later in the step leaves the recorder ending at `s`, the error's `last`.
-            let eval = self.evaluate(p, &after_jump(p.model, &s, h))?;
-            if recorder.wants_samples() {
+            let at = after_jump(p.model, &s, h);
+            let k1 = if recorder.wants_samples() {
+                let eval = self.evaluate(p, &at)?;
                 recorder.record(p.model, &sample(p.model, &s, &eval)?);
-            }
+                eval.stage()
+            } else {
+                self.stage(p, &at)?
+            };
             let length = if k < full { h } else { last_step.unwrap_or(h) };
-            s = self.advance(p, &s, &eval, length)?;
+            s = self.advance(p, &s, &k1, length)?;
             self.steps += 1;
             // Times are set, not summed, so that they carry no accumulated round-off.
             s.t = if k + 1 == n { t_end } else { t0 + (k + 1) as f64 * h };
         }
-        let eval = self.evaluate(p, &s)?;
         if recorder.wants_samples() {
+            let eval = self.evaluate(p, &s)?;
             recorder.record(p.model, &sample(p.model, &s, &eval)?);
+        } else {
+            // The end state is checked as every other: a run that ends where eq. (12) fails fails.
+            self.stage(p, &s)?;
         }
         Ok(s)
     }

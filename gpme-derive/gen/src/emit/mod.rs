@@ -90,7 +90,9 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
         ops_items.push(quote! {
             (#fname, ::gpme::runtime::OpCounts { adds: #adds, muls: #muls, divs: #divs, calls: #calls })
         });
-        if options.equations {
+        // The union of two functions printed above: counted, not printed again.
+        let printed = fname != "terms_and_joint_force_map";
+        if options.equations && printed {
             text.push_str(&format!("## {fname} ({adds} adds, {muls} muls, {divs} divs, {calls} calls)\n{t}\n"));
             latex.push_str(&format!("% {fname}\n\\begin{{aligned}}\n{l}\\end{{aligned}}\n\n"));
         }
@@ -115,6 +117,9 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
             "potential_energy" => quote! { (p: &Params, q: &[f64; N]) -> f64 },
             "inverse_dynamics" => {
                 quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], out: &mut [f64; N]) }
+            }
+            "terms_and_joint_force_map" => {
+                quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, path: &::gpme::runtime::PathParameter, out: &mut ::gpme::runtime::Terms<N, M>, f0: &mut [[f64; 3]; N], f1: &mut [[[f64; N]; 3]; N]) }
             }
             "joint_force_map" => {
                 quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], f0: &mut [[f64; 3]; N], f1: &mut [[[f64; N]; 3]; N]) }
@@ -317,6 +322,7 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
                 #[inline] fn potential_energy(&self, q: &[f64; N]) -> f64 { potential_energy(&self.params, q) }
                 #[inline] fn inverse_dynamics(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], tau: &mut [f64; N]) { inverse_dynamics(&self.params, q, qd, qdd, tau) }
                 #[inline] fn joint_force_map(&self, q: &[f64; N], qd: &[f64; N], f0: &mut [[f64; 3]; N], f1: &mut [[[f64; N]; 3]; N]) { joint_force_map(&self.params, q, qd, f0, f1) }
+                #[inline] fn terms_and_joint_force_map(&self, q: &[f64; N], qd: &[f64; N], t: f64, out: &mut ::gpme::runtime::Terms<N, M>, f0: &mut [[f64; 3]; N], f1: &mut [[[f64; N]; 3]; N]) { terms_and_joint_force_map(&self.params, q, qd, t, &self.path(t), out, f0, f1) }
                 #[inline] fn joint_wrenches(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], out: &mut [::gpme::runtime::Wrench; N]) { joint_wrenches(&self.params, q, qd, qdd, out) }
             }
         }

@@ -54,7 +54,7 @@ pub(super) fn functions(eq: &Equations, model: &Model) -> Vec<Function> {
     for k in 0..m {
         terms.push((quote! { out.b[#k] }, format!("b[{k}]"), eq.b[k]));
     }
-    fs.push(Function { name: "terms".into(), outputs: terms });
+    fs.push(Function { name: "terms".into(), outputs: terms.clone() });
     fs.push(Function { name: "constraints".into(), outputs: vector("Phi", &eq.phi) });
     let mut jac = Vec::new();
     for k in 0..m {
@@ -103,6 +103,10 @@ pub(super) fn functions(eq: &Equations, model: &Model) -> Vec<Function> {
             }
         }
     }
+    // A stage with friction needs both: one pass computes what they share (the angles' sines and
+    // cosines, the links' rotations and velocities) once.
+    let both = terms.iter().chain(&fm).cloned().collect();
     fs.push(Function { name: "joint_force_map".into(), outputs: fm });
+    fs.push(Function { name: "terms_and_joint_force_map".into(), outputs: both });
     fs
 }
