@@ -225,3 +225,19 @@ fn a_stage_is_the_integrated_part_of_the_right_hand_side() {
         (full.stages, full.friction_iterations, full.max_friction_iterations)
     );
 }
+
+/// Generated models give eq. (12) their declared split as a constant: the split of `INFO`.
+#[test]
+fn a_generated_split_is_the_declared_one() {
+    fn check<const N: usize, const M: usize>(model: &impl Model<N, M>) {
+        let info = model.info();
+        let declared = gpme::runtime::fixed_split(info.independent, info.dependent);
+        assert!(declared.is_some(), "{}", info.name);
+        assert_eq!(model.split(), declared, "{}", info.name);
+    }
+    check(&paper_4link::Model::default());
+    check(&gpme_models::paper_4link_timed::Model::default());
+    check(&gpme_models::puma560_circle::Model::default());
+    check(&gpme_models::planar_2r_line::Model::default());
+    check(&slider::Model::default());
+}

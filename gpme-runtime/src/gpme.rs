@@ -30,6 +30,7 @@
 //! power `c qd^2` (`tests/reference_dynamics.rs`).
 
 use crate::linalg::{Cholesky, Lu, Singular};
+use crate::model::{fixed_split, FixedSplit};
 use crate::Terms;
 
 /// `D[l][i] = d qd_(dependent l) / d qd_i` for independent coordinates `i` (zero elsewhere).
@@ -73,34 +74,11 @@ pub fn velocity_map<const N: usize, const M: usize>(
     a: &[[f64; N]; M],
     split: Split,
 ) -> Result<VelocityMap<N, M>, Singular> {
-    let (independent, dependent) = fixed_split::<N, M>(split).ok_or(Singular { column: 0 })?;
-    Ok(kdc_and_velocity_map(a, &independent, &dependent)?.1)
+    let fixed = fixed_split::<N, M>(split.independent, split.dependent).ok_or(Singular { column: 0 })?;
+    Ok(kdc_and_velocity_map(a, &fixed.independent, &fixed.dependent)?.1)
 }
 
-/// The split as fixed-size arrays, the first `N - M` entries of `independent` used, so that every
-/// loop over it has a trip count known when the sizes are, and unrolls; `None` unless it names
-/// `N - M` independent and `M` dependent coordinates, each of the `N` once.
-#[inline(always)]
-fn fixed_split<const N: usize, const M: usize>(split: Split) -> Option<([usize; N], [usize; M])> {
-    let n = N.saturating_sub(M);
-    if split.independent.len() != n || split.dependent.len() != M {
-        return None;
-    }
-    let mut seen = [false; N];
-    for &i in split.independent.iter().chain(split.dependent) {
-        if i >= N || seen[i] {
-            return None;
-        }
-        seen[i] = true;
-    }
-    let mut independent = [0usize; N];
-    independent[..n].copy_from_slice(split.independent);
-    let mut dependent = [0usize; M];
-    dependent.copy_from_slice(split.dependent);
-    Some((independent, dependent))
-}
-
-/// `K_dc` factorised, and `D`, over a split of fixed size ([`fixed_split`]).
+/// `K_dc` factorised, and `D`, over a split of fixed size.
 #[inline(always)]
 fn kdc_and_velocity_map<const N: usize, const M: usize>(
     a: &[[f64; N]; M],
@@ -126,7 +104,7 @@ fn kdc_and_velocity_map<const N: usize, const M: usize>(
 /// different forces (the friction loop changes only `Q`).
 #[derive(Clone, Copy, Debug)]
 pub struct Gpme<const N: usize, const M: usize> {
-    /// The split ([`fixed_split`]).
+    /// The split ([`FixedSplit`]).
     independent: [usize; N],
     dependent: [usize; M],
     kdc: Lu<M>,
@@ -151,10 +129,17 @@ pub enum GpmeError {
 }
 
 impl<const N: usize, const M: usize> Gpme<N, M> {
-    #[inline(always)]
     pub fn assemble(terms: &Terms<N, M>, split: Split) -> Result<Gpme<N, M>, GpmeError> {
+        let fixed = fixed_split::<N, M>(split.independent, split.dependent).ok_or(GpmeError::Split)?;
+        Gpme::assemble_fixed(terms, &fixed)
+    }
+
+    /// [`Gpme::assemble`] over a split of fixed size; inlined, so that a split known at compile
+    /// time ([`crate::Model::split`] of a generated model) indexes with constants.
+    #[inline(always)]
+    pub fn assemble_fixed(terms: &Terms<N, M>, split: &FixedSplit<N, M>) -> Result<Gpme<N, M>, GpmeError> {
         let n = N.saturating_sub(M);
-        let (independent, dependent) = fixed_split::<N, M>(split).ok_or(GpmeError::Split)?;
+        let FixedSplit { independent, dependent } = *split;
         let (kdc, d) = kdc_and_velocity_map(&terms.a, &independent, &dependent).map_err(|_| GpmeError::SingularKdc)?;
         let m = &terms.mass;
         // M T, column r for the independent coordinate i_r: M[:, i_r] + sum_l M[:, k_l] D[l][i_r].

@@ -40,8 +40,8 @@ pub use gpme_pattern as pattern;
 pub use drive::{Drive, Forces, Profile};
 pub use lugre::LuGre;
 pub use model::{
-    Convention, JointKind, Model, ModelInfo, OpCounts, ParamInfo, PointInfo, PointKinematics, Terms, UnknownParam,
-    Untimed, Wrench,
+    fixed_split, Convention, FixedSplit, JointKind, Model, ModelInfo, OpCounts, ParamInfo, PointInfo, PointKinematics,
+    Terms, UnknownParam, Untimed, Wrench,
 };
 #[cfg(feature = "std")]
 pub use record::VecRecorder;

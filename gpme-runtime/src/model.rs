@@ -91,6 +91,45 @@ impl ModelInfo {
     }
 }
 
+/// The split of the coordinates into independent and dependent ones (eq. 2-3) as arrays of fixed
+/// size, so that loops over it have constant trip counts: the first `N - M` entries of
+/// `independent` are used (the rest are zero).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FixedSplit<const N: usize, const M: usize> {
+    pub independent: [usize; N],
+    pub dependent: [usize; M],
+}
+
+/// A split as [`FixedSplit`]; `None` unless it names `N - M` independent and `M` dependent
+/// coordinates, each of the `N` once. A `const fn`, so that generated models check their
+/// declared split with this same function at compile time.
+pub const fn fixed_split<const N: usize, const M: usize>(
+    independent: &[usize],
+    dependent: &[usize],
+) -> Option<FixedSplit<N, M>> {
+    let n = N.saturating_sub(M);
+    if independent.len() != n || dependent.len() != M {
+        return None;
+    }
+    let mut seen = [false; N];
+    let mut out = FixedSplit { independent: [0; N], dependent: [0; M] };
+    let mut k = 0;
+    while k < N {
+        let i = if k < n { independent[k] } else { dependent[k - n] };
+        if i >= N || seen[i] {
+            return None;
+        }
+        seen[i] = true;
+        if k < n {
+            out.independent[k] = i;
+        } else {
+            out.dependent[k - n] = i;
+        }
+        k += 1;
+    }
+    Some(out)
+}
+
 /// Position, Jacobian `C` and drift `d = Cdot qd` of a point (eq. 10), in base coordinates.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PointKinematics<const N: usize> {
@@ -181,6 +220,14 @@ pub trait Model<const N: usize, const M: usize>: Sync {
         let _ = law;
         Err(Untimed)
     }
+    /// The declared split ([`ModelInfo::independent`], [`ModelInfo::dependent`]) by
+    /// [`fixed_split`]. Generated models return it as a constant, so that eq. (12), inlined into
+    /// a stage, indexes with constants.
+    #[inline]
+    fn split(&self) -> Option<FixedSplit<N, M>> {
+        let info = self.info();
+        fixed_split(info.independent, info.dependent)
+    }
     /// Kinematics of the declared point `k`.
     fn point(&self, k: usize, q: &[f64; N], qd: &[f64; N], out: &mut PointKinematics<N>);
     /// Kinematics of the tip (see [`ModelInfo::tip`]).
@@ -210,4 +257,20 @@ pub trait Model<const N: usize, const M: usize>: Sync {
     }
     /// Joint wrenches by Newton-Euler at `(q, qd, qdd)` with gravity.
     fn joint_wrenches(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], out: &mut [Wrench; N]);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{fixed_split, FixedSplit};
+
+    #[test]
+    fn a_fixed_split_keeps_the_declared_order_and_refuses_what_is_no_split() {
+        let split = FixedSplit { independent: [3, 1, 0, 0], dependent: [2, 0] };
+        assert_eq!(fixed_split::<4, 2>(&[3, 1], &[2, 0]), Some(split));
+        assert_eq!(fixed_split::<4, 2>(&[3, 1], &[2, 3]), None, "a coordinate twice");
+        assert_eq!(fixed_split::<4, 2>(&[3], &[2, 0]), None, "too few independent");
+        assert_eq!(fixed_split::<4, 2>(&[3, 1, 0], &[2]), None, "too few dependent");
+        assert_eq!(fixed_split::<4, 2>(&[3, 4], &[2, 0]), None, "past the last coordinate");
+        assert_eq!(fixed_split::<2, 0>(&[1, 0], &[]), Some(FixedSplit { independent: [1, 0], dependent: [] }));
+    }
 }

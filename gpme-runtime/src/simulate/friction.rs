@@ -31,6 +31,9 @@ pub(super) struct Resolved<const N: usize> {
 /// Iterates from the normal forces `warm` (the last stage's, which are close) until no `f_n`
 /// changes by more than `settings.friction_tolerance * (1 + |f_n|)`. `mu` are the LuGre
 /// coefficients at `s`, which do not depend on `f_n`; `solve` gives `qdd` for friction forces.
+/// Inlined into the stage, so that the solves index with the split's constants where the model
+/// declares them ([`crate::Model::split`]).
+#[inline(always)]
 pub(super) fn resolve<const N: usize>(
     map: &ForceMap<N>,
     s: &State<N>,

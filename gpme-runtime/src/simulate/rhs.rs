@@ -9,7 +9,7 @@ use super::friction::{self, ForceMap};
 use super::stabilize::baumgarte_bias;
 use super::{finite, Form, Problem, SimError, Simulation, Stabilization};
 use crate::drive::Forces;
-use crate::gpme::{self, Gpme, Split};
+use crate::gpme::{self, Gpme, GpmeError};
 use crate::state::{RightHandSide, Stage, State};
 use crate::{Model, Terms};
 
@@ -68,8 +68,6 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         terms: &mut Terms<N, M>,
     ) -> Result<Solved<N, M>, SimError<N>> {
         let model = p.model;
-        let info = model.info();
-        let split = Split { independent: info.independent, dependent: info.dependent };
         // The friction loop needs the joint-force map at this state too: one pass gives both.
         let friction = match &p.friction {
             Some(lugre) => {
@@ -99,12 +97,13 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             }
         }
         let gpme_sys = match self.settings.form {
-            Form::Projected => Some(Gpme::assemble(terms, split).map_err(|reason| SimError::Singular {
-                t: s.t,
-                stage_t: s.t,
-                reason,
-                last: *s,
-            })?),
+            Form::Projected => Some(
+                model
+                    .split()
+                    .ok_or(GpmeError::Split)
+                    .and_then(|split| Gpme::assemble_fixed(terms, &split))
+                    .map_err(|reason| SimError::Singular { t: s.t, stage_t: s.t, reason, last: *s })?,
+            ),
             Form::Multipliers => None,
         };
         // The bias is the same for every solve of this stage: its part is computed once.

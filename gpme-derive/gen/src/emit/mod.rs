@@ -299,6 +299,10 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
                         ::core::option::Option::None => Err(::gpme::runtime::Untimed),
                     }
                 }
+                #[inline(always)] fn split(&self) -> ::core::option::Option<::gpme::runtime::FixedSplit<N, M>> {
+                    const SPLIT: ::core::option::Option<::gpme::runtime::FixedSplit<N, M>> = ::gpme::runtime::fixed_split(&[#(#indep),*], &[#(#dep),*]);
+                    SPLIT
+                }
                 #[inline] fn transforms(&self, q: &[f64; N], out: &mut [[[f64; 4]; 4]; N]) {
                     transforms(&self.params, q, out);
                     for t in out.iter_mut() { t[3] = [0.0, 0.0, 0.0, 1.0]; }
