@@ -64,7 +64,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         k1: &Stage<N>,
         h: f64,
     ) -> Result<State<N>, SimError<N>> {
-        let stage = |d: &Stage<N>, dqd: &[f64; N], c: f64| {
+        let stage_state = |d: &Stage<N>, dqd: &[f64; N], c: f64| {
             let mut x = *s;
             x.t = s.t + c;
             for j in 0..N {
@@ -98,12 +98,12 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             }
             w
         };
-        let s2 = stage(k1, &s.qd, h / 2.0);
+        let s2 = stage_state(k1, &s.qd, h / 2.0);
         self.warm_normal_force = ahead(&k1.normal_force, 0, 1);
         let k2 = self.stage(p, &s2).map_err(in_step)?;
-        let s3 = stage(&k2, &s2.qd, h / 2.0);
+        let s3 = stage_state(&k2, &s2.qd, h / 2.0);
         let k3 = self.stage(p, &s3).map_err(in_step)?;
-        let mut s4 = stage(&k3, &s3.qd, h);
+        let mut s4 = stage_state(&k3, &s3.qd, h);
         // Ending at a jump, the last stage takes s'' from before it.
         if jump_at(p.model, s4.t, h) {
             s4.t -= 2.0 * jump_tolerance(s4.t, h);
