@@ -226,7 +226,8 @@ fn a_stage_is_the_integrated_part_of_the_right_hand_side() {
     );
 }
 
-/// Generated models give eq. (12) their declared split as a constant: the split of `INFO`.
+/// A generated model's `split()` (a constant in the expansion, which `gpme-gen`'s
+/// `the_split_is_emitted_as_a_constant` checks) is the split `INFO` declares.
 #[test]
 fn a_generated_split_is_the_declared_one() {
     fn check<const N: usize, const M: usize>(model: &impl Model<N, M>) {

@@ -101,8 +101,9 @@ pub struct FixedSplit<const N: usize, const M: usize> {
 }
 
 /// A split as [`FixedSplit`]; `None` unless it names `N - M` independent and `M` dependent
-/// coordinates, each of the `N` once. A `const fn`, so that generated models check their
-/// declared split with this same function at compile time.
+/// coordinates, each of the `N` once. A `const fn`: a generated model builds its split with it
+/// in a constant, where a declared split that is no split would stop the build (the macro has
+/// already refused it with a span).
 pub const fn fixed_split<const N: usize, const M: usize>(
     independent: &[usize],
     dependent: &[usize],
@@ -114,7 +115,8 @@ pub const fn fixed_split<const N: usize, const M: usize>(
     let mut seen = [false; N];
     let mut out = FixedSplit { independent: [0; N], dependent: [0; M] };
     let mut k = 0;
-    while k < N {
+    // Every entry named, `n + M` of them: more than `N` (when `M > N`) repeats or overruns one.
+    while k < n + M {
         let i = if k < n { independent[k] } else { dependent[k - n] };
         if i >= N || seen[i] {
             return None;
@@ -221,8 +223,8 @@ pub trait Model<const N: usize, const M: usize>: Sync {
         Err(Untimed)
     }
     /// The declared split ([`ModelInfo::independent`], [`ModelInfo::dependent`]) by
-    /// [`fixed_split`]. Generated models return it as a constant, so that eq. (12), inlined into
-    /// a stage, indexes with constants.
+    /// [`fixed_split`]. Generated models return a constant, so that eq. (12), inlined into a
+    /// stage, indexes with constants.
     #[inline]
     fn split(&self) -> Option<FixedSplit<N, M>> {
         let info = self.info();
@@ -272,5 +274,7 @@ mod tests {
         assert_eq!(fixed_split::<4, 2>(&[3, 1, 0], &[2]), None, "too few dependent");
         assert_eq!(fixed_split::<4, 2>(&[3, 4], &[2, 0]), None, "past the last coordinate");
         assert_eq!(fixed_split::<2, 0>(&[1, 0], &[]), Some(FixedSplit { independent: [1, 0], dependent: [] }));
+        assert_eq!(fixed_split::<2, 3>(&[], &[0, 1, 0]), None, "more constraints than coordinates");
+        assert_eq!(fixed_split::<1, 2>(&[], &[0, 1]), None, "more constraints than coordinates");
     }
 }

@@ -356,3 +356,16 @@ fn equations_can_be_left_out() {
         assert!(emptied == without, "{name}: the expansions differ in more than the equations");
     }
 }
+
+/// Every expansion gives `Model::split` its declared split as a constant (built by the runtime's
+/// `const fn fixed_split`), which eq. (12), inlined into a stage, indexes with; without it the
+/// trait's default would validate the split from `INFO` at every stage.
+#[test]
+fn the_split_is_emitted_as_a_constant() {
+    for (name, ts) in seeds() {
+        let code = gpme_gen::expand(ts).to_string();
+        let split = code.find("fn split (").unwrap_or_else(|| panic!("{name}: no `split` in the expansion"));
+        let body: String = code[split..].chars().take(400).collect();
+        assert!(body.contains("const SPLIT") && body.contains("fixed_split"), "{name}: {body}");
+    }
+}

@@ -1,7 +1,9 @@
 //! The right-hand side at one state: eq. (12) with drives, extra forces and LuGre friction.
 //!
-//! One generated `terms` call gives `M, h, g, A, b`; eq. (12) is factorised once (or the
-//! multiplier form is used, see [`Form`]); the friction loop then re-solves only for new forces.
+//! One generated `terms` call gives `M, h, g, A, b` (with friction, `terms_and_joint_force_map`
+//! gives them and the joint-force map in one pass); eq. (12) is factorised once over the model's
+//! split (or the multiplier form is used, see [`Form`]); the friction loop then re-solves only
+//! for new forces.
 //! The warm start of that loop is the only thing kept between calls, which is why this is a
 //! method of the workspace [`Simulation`] rather than a free function.
 

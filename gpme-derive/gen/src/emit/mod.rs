@@ -300,8 +300,12 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
                     }
                 }
                 #[inline(always)] fn split(&self) -> ::core::option::Option<::gpme::runtime::FixedSplit<N, M>> {
-                    const SPLIT: ::core::option::Option<::gpme::runtime::FixedSplit<N, M>> = ::gpme::runtime::fixed_split(&[#(#indep),*], &[#(#dep),*]);
-                    SPLIT
+                    // The model stage validated the split; a slip past it stops the build here.
+                    const SPLIT: ::gpme::runtime::FixedSplit<N, M> = match ::gpme::runtime::fixed_split(&[#(#indep),*], &[#(#dep),*]) {
+                        ::core::option::Option::Some(s) => s,
+                        ::core::option::Option::None => panic!("the declared split is not a split of the coordinates"),
+                    };
+                    ::core::option::Option::Some(SPLIT)
                 }
                 #[inline] fn transforms(&self, q: &[f64; N], out: &mut [[[f64; 4]; 4]; N]) {
                     transforms(&self.params, q, out);
