@@ -71,7 +71,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
     ) -> Result<Solved<N, M>, SimError<N>> {
         let model = p.model;
         // The friction loop needs the joint-force map at this state too: one pass gives both.
-        let friction = match &p.friction {
+        let lugre_and_map = match &p.friction {
             Some(lugre) => {
                 let mut map = ForceMap { f0: [[0.0; 3]; N], f1: [[[0.0; N]; 3]; N] };
                 model.terms_and_joint_force_map(&s.q, &s.qd, s.t, terms, &mut map.f0, &mut map.f1);
@@ -93,7 +93,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         }
         p.extra.add(s.t, &s.q, &s.qd, &mut applied);
         let (mut mu, mut zdot) = ([0.0; N], [0.0; N]);
-        if let Some((fr, _)) = &friction {
+        if let Some((fr, _)) = &lugre_and_map {
             for j in 0..N {
                 (mu[j], zdot[j]) = fr[j].coefficient(s.qd[j], s.z[j]);
             }
@@ -122,7 +122,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
                     .map_err(|reason| SimError::Singular { t: s.t, stage_t: s.t, reason, last: *s }),
             }
         };
-        let (qdd, friction, normal, iterations) = match &friction {
+        let (qdd, friction, normal, iterations) = match &lugre_and_map {
             None => (solve(&[0.0; N])?, [0.0; N], self.warm_normal_force, 0),
             Some((fr, map)) => {
                 let r = friction::resolve(map, s, fr, &mu, self.warm_normal_force, &self.settings, solve)?;
