@@ -2,10 +2,11 @@
 //!
 //! The paper *defines* M, h and g by trace formulas (`m_ij = sum_l tr{T_i H T_j'}`); expanded
 //! symbolically and CSE'd, the Puma 560's come to about 4000 operations (SymEngine, as measured
-//! when the generator issue was written), against 720 here for M, h and g in one pass.
+//! when the generator issue was written), against 622 here for M, h and g in one pass.
 //! So, as SYMORO does, the recursions themselves are evaluated on symbols: Newton-Euler (in the
-//! joint frames of [`crate::chain`]) gives h with `qdd = 0, g = 0`, the gravity terms with
-//! `qd = qdd = 0`, and the joint wrenches; M comes from the composite-rigid-body algorithm or from
+//! joint frames of [`crate::chain`]) gives h with `qdd = 0, g = 0` and the joint wrenches; the
+//! gravity terms come from composite first moments (a uniform field needs no forces, see
+//! [`gravity`]); M comes from the composite-rigid-body algorithm or from
 //! Newton-Euler with unit accelerations, whichever needs fewer operations. Every multiplication
 //! by a structural zero or one disappears as the arena builds it.
 
@@ -19,6 +20,7 @@ use std::collections::HashMap;
 
 mod constraints;
 mod crba;
+mod gravity;
 mod newton_euler;
 mod points;
 
@@ -116,7 +118,7 @@ pub fn derive(model: &Model) -> Equations {
     let g0 = v_zero(&mut a);
 
     let (coriolis, _) = newton_euler(&mut a, &chain, &frames, &syms.qd, &zeros, g0);
-    let (gravity, _) = newton_euler(&mut a, &chain, &frames, &zeros, &zeros, chain.gravity);
+    let gravity = gravity::gravity(&mut a, &chain, &frames, chain.gravity);
     let (torques, wrenches) = newton_euler(&mut a, &chain, &frames, &syms.qd, &syms.qdd, chain.gravity);
 
     // Two ways to the mass matrix; keep the one with fewer operations after sharing.
