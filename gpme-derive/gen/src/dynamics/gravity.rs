@@ -1,7 +1,7 @@
 //! The gravity terms g(q) from composite first moments.
 //!
-//! Gravity is a uniform field, so the moment it exerts about joint `i` through every link beyond
-//! it is `(sum_k m_k r_k) x a_i`: the composite first moment of links `i..n` about the joint
+//! Gravity is a uniform field, so the moment it exerts about joint `i` on the links the joint
+//! moves is `(sum_k m_k r_k) x a_i`: the composite first moment of links `i..n` about the joint
 //! origin, crossed with the field in `J_i` axes. One backward pass of composite masses and first
 //! moments and one forward pass of the field replace Newton-Euler's forces and moments, of which
 //! a gravity torque reads one component.

@@ -5,9 +5,10 @@
 //! when the generator issue was written), against 622 here for M, h and g in one pass.
 //! So, as SYMORO does, the recursions themselves are evaluated on symbols: Newton-Euler (in the
 //! joint frames of [`crate::chain`]) gives h with `qdd = 0, g = 0` and the joint wrenches; the
-//! gravity terms come from composite first moments (a uniform field needs no forces, see
-//! [`gravity`]); M comes from the composite-rigid-body algorithm or from
-//! Newton-Euler with unit accelerations, whichever needs fewer operations. Every multiplication
+//! gravity terms come from composite first moments (in a uniform field a joint's gravity torque
+//! is the first moment of the links it moves crossed with the field, `gravity.rs`); M comes
+//! from the composite-rigid-body algorithm or from Newton-Euler with unit accelerations,
+//! whichever needs fewer operations. Every multiplication
 //! by a structural zero or one disappears as the arena builds it.
 
 use crate::chain::{self, Chain, Env, Symbols};
