@@ -47,14 +47,11 @@ pub struct Split<'a> {
 /// the initial conditions need it for Newton on `Phi(q) = 0` over the dependent coordinates: one
 /// builder, so that both always agree on which columns of `A` are `K_dc` and in what order (row
 /// `l` of a solve belongs to `split.dependent[l]`). Fails when the chosen dependent coordinates
-/// cannot be solved for at this configuration (or, as column 0, when the split does not name `M`
-/// dependent coordinates below `N`).
+/// cannot be solved for at this configuration, or (as column 0) when the split is not one: the
+/// check of [`fixed_split`], which eq. (12) and [`velocity_map`] make too.
 pub fn factor_kdc<const N: usize, const M: usize>(a: &[[f64; N]; M], split: Split) -> Result<Lu<M>, Singular> {
-    let dependent = <[usize; M]>::try_from(split.dependent).map_err(|_| Singular { column: 0 })?;
-    if dependent.iter().any(|&j| j >= N) {
-        return Err(Singular { column: 0 });
-    }
-    kdc_of(a, &dependent)
+    let fixed = fixed_split::<N, M>(split.independent, split.dependent).ok_or(Singular { column: 0 })?;
+    kdc_of(a, &fixed.dependent)
 }
 
 #[inline(always)]
@@ -338,5 +335,19 @@ mod tests {
         assert_eq!(refused(&[0, 1], &[]), Some(GpmeError::Split));
         assert_eq!(refused(&[0], &[2]), Some(GpmeError::Split));
         assert_eq!(refused(&[0], &[0]), Some(GpmeError::Split));
+    }
+
+    /// The projection's factorisation refuses what eq. (12) refuses, the independent half too.
+    #[test]
+    fn factor_kdc_refuses_what_is_not_a_split() {
+        let a = [[1.0, -1.0, 0.5]];
+        let factor = |independent: &'static [usize], dependent: &'static [usize]| {
+            factor_kdc::<3, 1>(&a, Split { independent, dependent }).err()
+        };
+        assert_eq!(factor(&[0, 2], &[1]), None);
+        assert_eq!(factor(&[0, 1], &[1]), Some(Singular { column: 0 }));
+        assert_eq!(factor(&[0, 5], &[1]), Some(Singular { column: 0 }));
+        assert_eq!(factor(&[0], &[1]), Some(Singular { column: 0 }));
+        assert_eq!(factor(&[0, 2], &[3]), Some(Singular { column: 0 }));
     }
 }
