@@ -46,12 +46,14 @@ pub struct Split<'a> {
 /// `K_dc` of eq. (11), factorised. Eq. (12) needs it for `D`, and the position projection and
 /// the initial conditions need it for Newton on `Phi(q) = 0` over the dependent coordinates: one
 /// builder, so that both always agree on which columns of `A` are `K_dc` and in what order (row
-/// `l` of a solve belongs to `split.dependent[l]`). Fails when the chosen dependent coordinates
-/// cannot be solved for at this configuration, or (as column 0) when the split is not one: the
-/// check of [`fixed_split`], which eq. (12) and [`velocity_map`] make too.
-pub fn factor_kdc<const N: usize, const M: usize>(a: &[[f64; N]; M], split: Split) -> Result<Lu<M>, Singular> {
-    let fixed = fixed_split::<N, M>(split.independent, split.dependent).ok_or(Singular { column: 0 })?;
-    kdc_of(a, &fixed.dependent)
+/// `l` of a solve belongs to `split.dependent()[l]`), over the same [`FixedSplit`] as eq. (12)
+/// ([`crate::Model::split`]). Fails when the chosen dependent coordinates cannot be solved for
+/// at this configuration.
+pub fn factor_kdc<const N: usize, const M: usize>(
+    a: &[[f64; N]; M],
+    split: &FixedSplit<N, M>,
+) -> Result<Lu<M>, Singular> {
+    kdc_of(a, &split.dependent)
 }
 
 #[inline(always)]
@@ -337,17 +339,15 @@ mod tests {
         assert_eq!(refused(&[0], &[0]), Some(GpmeError::Split));
     }
 
-    /// The projection's factorisation refuses what eq. (12) refuses, the independent half too.
+    /// `K_dc` is the dependent columns of `A`, in the split's order.
     #[test]
-    fn factor_kdc_refuses_what_is_not_a_split() {
-        let a = [[1.0, -1.0, 0.5]];
-        let factor = |independent: &'static [usize], dependent: &'static [usize]| {
-            factor_kdc::<3, 1>(&a, Split { independent, dependent }).err()
-        };
-        assert_eq!(factor(&[0, 2], &[1]), None);
-        assert_eq!(factor(&[0, 1], &[1]), Some(Singular { column: 0 }));
-        assert_eq!(factor(&[0, 5], &[1]), Some(Singular { column: 0 }));
-        assert_eq!(factor(&[0], &[1]), Some(Singular { column: 0 }));
-        assert_eq!(factor(&[0, 2], &[3]), Some(Singular { column: 0 }));
+    fn factor_kdc_takes_the_dependent_columns_in_order() {
+        let a = [[1.0, -4.0, 0.5], [0.0, 2.0, 3.0]];
+        let split = fixed_split::<3, 2>(&[0], &[2, 1]).unwrap();
+        let mut x = [0.5 * 2.0 - 4.0 * 1.0, 3.0 * 2.0 + 2.0 * 1.0];
+        factor_kdc(&a, &split).unwrap().solve(&mut x);
+        assert!((x[0] - 2.0).abs() < 1e-15 && (x[1] - 1.0).abs() < 1e-15, "{x:?}");
+        let singular = fixed_split::<3, 2>(&[1], &[0, 0]);
+        assert_eq!(singular, None, "a repeat is no split, so no K_dc is built for it");
     }
 }

@@ -93,11 +93,24 @@ impl ModelInfo {
 
 /// The split of the coordinates into independent and dependent ones (eq. 2-3) as arrays of fixed
 /// size, so that loops over it have constant trip counts: the first `N - M` entries of
-/// `independent` are used (the rest are zero).
+/// `independent` are used (the rest are zero). Only [`fixed_split`] builds one, so a
+/// `FixedSplit` is always a split and eq. (12) indexes with it without checking it again.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct FixedSplit<const N: usize, const M: usize> {
-    pub independent: [usize; N],
-    pub dependent: [usize; M],
+    pub(crate) independent: [usize; N],
+    pub(crate) dependent: [usize; M],
+}
+
+impl<const N: usize, const M: usize> FixedSplit<N, M> {
+    /// The `N - M` independent coordinates, in the declared order.
+    pub fn independent(&self) -> &[usize] {
+        &self.independent[..N.saturating_sub(M)]
+    }
+
+    /// The `M` dependent coordinates; row `l` of `K_dc` belongs to `dependent()[l]`.
+    pub fn dependent(&self) -> &[usize; M] {
+        &self.dependent
+    }
 }
 
 /// A split as [`FixedSplit`]; `None` unless it names `N - M` independent and `M` dependent

@@ -4,7 +4,7 @@
 //! on the constraint manifold.
 
 use super::SimError;
-use crate::gpme::{self, Split};
+use crate::gpme;
 use crate::state::State;
 use crate::Model;
 
@@ -34,9 +34,9 @@ pub fn project<const N: usize, const M: usize, Mo: Model<N, M>>(
     s: &mut State<N>,
     tolerance: f64,
 ) -> Result<(), f64> {
-    let info = model.info();
-    let (ind, dep) = (info.independent, info.dependent);
-    let split = Split { independent: ind, dependent: dep };
+    // The split eq. (12) uses (a constant for a generated model); a model without one has no
+    // dependent coordinates to solve for.
+    let split = model.split();
     let (mut phi, mut a, mut phi_t) = ([0.0; M], [[0.0; N]; M], [0.0; M]);
     let mut residual = f64::INFINITY;
     for _ in 0..50 {
@@ -49,23 +49,25 @@ pub fn project<const N: usize, const M: usize, Mo: Model<N, M>>(
         if residual <= tolerance {
             break;
         }
-        let lu = gpme::factor_kdc(&a, split).map_err(|_| residual)?;
+        let split = split.ok_or(residual)?;
+        let lu = gpme::factor_kdc(&a, &split).map_err(|_| residual)?;
         let mut dx = phi;
         lu.solve(&mut dx);
-        for (l, &j) in dep.iter().enumerate() {
+        for (l, &j) in split.dependent().iter().enumerate() {
             s.q[j] -= dx[l];
         }
     }
     if residual > tolerance {
         return Err(residual);
     }
-    let lu = gpme::factor_kdc(&a, split).map_err(|_| residual)?;
+    let split = split.ok_or(residual)?;
+    let lu = gpme::factor_kdc(&a, &split).map_err(|_| residual)?;
     let mut rhs = [0.0; M];
     for k in 0..M {
-        rhs[k] = -phi_t[k] - ind.iter().map(|&i| a[k][i] * s.qd[i]).sum::<f64>();
+        rhs[k] = -phi_t[k] - split.independent().iter().map(|&i| a[k][i] * s.qd[i]).sum::<f64>();
     }
     lu.solve(&mut rhs);
-    for (l, &j) in dep.iter().enumerate() {
+    for (l, &j) in split.dependent().iter().enumerate() {
         s.qd[j] = rhs[l];
     }
     Ok(())
