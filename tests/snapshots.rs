@@ -29,9 +29,9 @@ fn ops(info: &gpme::runtime::ModelInfo, function: &str) -> usize {
 fn operation_counts_stay_within_their_budgets() {
     assert!(ops(&gpme_models::paper_4link::INFO, "terms") <= 380);
     assert!(ops(&gpme_models::panda::INFO, "point_flange") <= 700);
-    // The goal for the Puma's M, h and g is 600; today's 622 (720 before g came from composite
-    // first moments) is held so that it does not grow.
-    assert!(ops(&gpme_models::puma560::INFO, "terms") <= 622);
+    // The goal for the Puma's M, h and g is 600; 550 since the inertias are regrouped (622 with
+    // the links' own), held so that it does not grow.
+    assert!(ops(&gpme_models::puma560::INFO, "terms") <= 550);
 }
 
 /// A stage with friction takes the terms and the joint-force map from one generated function;

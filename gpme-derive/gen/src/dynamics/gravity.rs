@@ -6,14 +6,16 @@
 //! moments and one forward pass of the field replace Newton-Euler's forces and moments, of which
 //! a gravity torque reads one component.
 
+use super::inertia::Inertia;
 use crate::chain::Chain;
 use crate::expr::{Arena, Id};
 use crate::linalg::{mat_t_vec, mat_vec, v_add, v_scale, Frame, V3};
 use crate::model::JointKind;
 
-/// g(q) with `g` the gravity vector in base axes, on the same side as M qdd (as Newton-Euler
+/// g(q) from the links' masses and first moments about their joint-frame origins (their own or
+/// regrouped ones), with `g` the gravity vector in base axes, on the same side as M qdd (as Newton-Euler
 /// with `qd = qdd = 0` gives it: the base accelerating at `-g`).
-pub(super) fn gravity(a: &mut Arena, chain: &Chain, frames: &[Frame], g: V3) -> Vec<Id> {
+pub(super) fn gravity(a: &mut Arena, chain: &Chain, frames: &[Frame], bodies: &[Inertia], g: V3) -> Vec<Id> {
     let n = chain.links.len();
     // The base's acceleration in every joint frame's axes.
     let mut field = Vec::with_capacity(n);
@@ -26,8 +28,8 @@ pub(super) fn gravity(a: &mut Arena, chain: &Chain, frames: &[Frame], g: V3) -> 
     let mut outboard: Option<(Id, V3)> = None;
     for i in (0..n).rev() {
         let l = &chain.links[i];
-        let mut mass = l.mass;
-        let mut moment = v_scale(a, l.mass, l.com);
+        let mut mass = bodies[i].m;
+        let mut moment = bodies[i].h;
         if let Some((m_out, h_out)) = outboard {
             let x = &frames[i + 1];
             let rh = mat_vec(a, &x.r, h_out);

@@ -2,14 +2,16 @@
 //!
 //! The paper *defines* M, h and g by trace formulas (`m_ij = sum_l tr{T_i H T_j'}`); expanded
 //! symbolically and CSE'd, the Puma 560's come to about 4000 operations (SymEngine, as measured
-//! when the generator issue was written), against 622 here for M, h and g in one pass.
+//! when the generator issue was written), against 550 here for M, h and g in one pass.
 //! So, as SYMORO does, the recursions themselves are evaluated on symbols: Newton-Euler (in the
-//! joint frames of [`crate::chain`]) gives h with `qdd = 0, g = 0` and the joint wrenches; the
-//! gravity terms come from composite first moments (in a uniform field a joint's gravity torque
-//! is the first moment of the links it moves crossed with the field, `gravity.rs`); M comes
-//! from the composite-rigid-body algorithm or from Newton-Euler with unit accelerations,
-//! whichever needs fewer operations. Every multiplication
-//! by a structural zero or one disappears as the arena builds it.
+//! joint frames of [`crate::chain`], about their origins) gives h with `qdd = 0, g = 0`, the
+//! joint torques and the joint wrenches; the gravity terms come from composite first moments (in
+//! a uniform field a joint's gravity torque is the first moment of the links it moves crossed
+//! with the field, `gravity.rs`); M comes from the composite-rigid-body algorithm or from
+//! Newton-Euler with unit accelerations, whichever needs fewer operations. M, h, g and the
+//! torques take the links' inertias regrouped into base parameters (`inertia.rs`: what moves as
+//! the link before does is moved there), the wrenches the links' own. Every multiplication by a
+//! structural zero or one disappears as the arena builds it.
 
 use crate::chain::{self, Chain, Env, Symbols};
 use crate::diff::Differ;
@@ -22,6 +24,7 @@ use std::collections::HashMap;
 mod constraints;
 mod crba;
 mod gravity;
+mod inertia;
 mod newton_euler;
 mod points;
 
@@ -118,17 +121,20 @@ pub fn derive(model: &Model) -> Equations {
     let zeros = vec![a.zero(); n];
     let g0 = v_zero(&mut a);
 
-    let (coriolis, _) = newton_euler(&mut a, &chain, &frames, &syms.qd, &zeros, g0);
-    let gravity = gravity::gravity(&mut a, &chain, &frames, chain.gravity);
-    let (torques, wrenches) = newton_euler(&mut a, &chain, &frames, &syms.qd, &syms.qdd, chain.gravity);
+    let own = inertia::of_links(&mut a, &chain);
+    let grouped = inertia::regrouped(&mut a, &chain, &own);
+    let (coriolis, _) = newton_euler(&mut a, &chain, &frames, &grouped, &syms.qd, &zeros, g0);
+    let gravity = gravity::gravity(&mut a, &chain, &frames, &grouped, chain.gravity);
+    let (torques, _) = newton_euler(&mut a, &chain, &frames, &grouped, &syms.qd, &syms.qdd, chain.gravity);
+    let (_, wrenches) = newton_euler(&mut a, &chain, &frames, &own, &syms.qd, &syms.qdd, chain.gravity);
 
     // Two ways to the mass matrix; keep the one with fewer operations after sharing.
-    let m_crba = crba(&mut a, &chain, &frames);
+    let m_crba = crba(&mut a, &chain, &frames, &grouped);
     let mut m_ne = vec![vec![a.zero(); n]; n];
     for j in 0..n {
         let mut unit = zeros.clone();
         unit[j] = a.one();
-        let (col, _) = newton_euler(&mut a, &chain, &frames, &zeros, &unit, g0);
+        let (col, _) = newton_euler(&mut a, &chain, &frames, &grouped, &zeros, &unit, g0);
         for i in 0..n {
             m_ne[i][j] = col[i];
         }

@@ -1,6 +1,7 @@
 //! Newton-Euler over arena ids, in the joint frames of [`crate::chain`]: joint forces (h, g,
 //! inverse dynamics, mass-matrix columns) and the joint wrenches.
 
+use super::inertia::Inertia;
 use crate::chain::Chain;
 use crate::expr::{Arena, Id};
 use crate::linalg::{cross, mat_t_vec, mat_vec, v_add, v_scale, v_zero, Frame, V3};
@@ -71,11 +72,14 @@ pub(super) fn link_motions(
     out
 }
 
-/// Newton-Euler in joint frames. `qd`/`qdd` may be zero nodes; `g` is the gravity vector.
+/// Newton-Euler in joint frames, from the links' inertias about their joint-frame origins (their
+/// own for the wrenches, regrouped ones for joint forces alone). `qd`/`qdd` may be zero nodes;
+/// `g` is the gravity vector.
 pub(super) fn newton_euler(
     a: &mut Arena,
     chain: &Chain,
     frames: &[Frame],
+    bodies: &[Inertia],
     qd: &[Id],
     qdd: &[Id],
     g: V3,
@@ -84,18 +88,21 @@ pub(super) fn newton_euler(
     let z = a.zero();
     let mut big_f = Vec::new();
     let mut big_n = Vec::new();
-    for (l, m) in chain.links.iter().zip(link_motions(a, chain, frames, qd, qdd, g)) {
+    for (b, m) in bodies.iter().zip(link_motions(a, chain, frames, qd, qdd, g)) {
         let LinkMotion { w, wd, acc } = m;
-        let t1 = cross(a, wd, l.com);
-        let wc = cross(a, w, l.com);
-        let t2 = cross(a, w, wc);
-        let ac = v_add(a, acc, t1);
-        let ac = v_add(a, ac, t2);
-        big_f.push(v_scale(a, l.mass, ac));
-        let iw = mat_vec(a, &l.inertia, w);
-        let iwd = mat_vec(a, &l.inertia, wd);
-        let gyro = cross(a, w, iw);
-        big_n.push(v_add(a, iwd, gyro));
+        // About the origin: F = m a + wd x h + w x (w x h), N = J wd + w x J w + h x a.
+        let t1 = cross(a, wd, b.h);
+        let wh = cross(a, w, b.h);
+        let t2 = cross(a, w, wh);
+        let ma = v_scale(a, b.m, acc);
+        let f = v_add(a, ma, t1);
+        big_f.push(v_add(a, f, t2));
+        let jw = mat_vec(a, &b.j, w);
+        let jwd = mat_vec(a, &b.j, wd);
+        let gyro = cross(a, w, jw);
+        let ha = cross(a, b.h, acc);
+        let nn = v_add(a, jwd, gyro);
+        big_n.push(v_add(a, nn, ha));
     }
     let mut f = v_zero(a);
     let mut nm = v_zero(a);
@@ -113,9 +120,7 @@ pub(super) fn newton_euler(
             (v_zero(a), v_zero(a))
         };
         f = v_add(a, fc, big_f[i]);
-        let cf = cross(a, l.com, big_f[i]);
-        let s = v_add(a, big_n[i], nc);
-        nm = v_add(a, s, cf);
+        nm = v_add(a, big_n[i], nc);
         tau[l.coord.index()] = match l.kind {
             JointKind::Revolute => nm[2],
             JointKind::Prismatic => f[2],
