@@ -268,3 +268,33 @@ fn joint_force_maps_reproduce_newton_euler() {
     check_force_map(&panda::Model::default(), 94);
     check_force_map(&gpme_cli::study::numeric_paper_model().unwrap(), 95);
 }
+
+/// The one-pass `sample_terms` gives what `constraints`, `constraint_jacobian` and the energies
+/// give apart (timed models too, where `Phi` and `phi_t` depend on `t`).
+fn check_sample_terms<const N: usize, const M: usize>(model: &impl Model<N, M>, seed: u64) {
+    let mut rng = Rng::new(seed);
+    for _ in 0..50 {
+        let q: [f64; N] = arr(&rng.vec(N, -3.0, 3.0));
+        let qd: [f64; N] = arr(&rng.vec(N, -2.0, 2.0));
+        let t = rng.vec(1, 0.0, 1.0)[0];
+        let (mut phi, mut a, mut phi_t) = ([0.0; M], [[0.0; N]; M], [0.0; M]);
+        model.constraints(&q, t, &mut phi);
+        model.constraint_jacobian(&q, t, &mut a, &mut phi_t);
+        let apart = [model.kinetic_energy(&q, &qd), model.potential_energy(&q)];
+        let (mut phi1, mut a1, mut phi_t1) = ([0.0; M], [[0.0; N]; M], [0.0; M]);
+        let (ek, ep) = model.sample_terms(&q, &qd, t, &mut phi1, &mut a1, &mut phi_t1);
+        let flat = |phi: &[f64; M], a: &[[f64; N]; M], phi_t: &[f64; M], e: [f64; 2]| -> Vec<f64> {
+            phi.iter().chain(a.iter().flatten()).chain(phi_t).chain(&e).copied().collect()
+        };
+        let (one, two) = (flat(&phi1, &a1, &phi_t1, [ek, ep]), flat(&phi, &a, &phi_t, apart));
+        assert!(rel_diff(&one, &two) < 1e-13, "{one:?} vs {two:?}");
+    }
+}
+
+#[test]
+fn sample_terms_in_one_pass_give_what_the_functions_give_apart() {
+    check_sample_terms(&paper_4link::Model::default(), 101);
+    check_sample_terms(&gpme_models::paper_4link_timed::Model::default(), 102);
+    check_sample_terms(&gpme_models::puma560_circle::Model::default(), 103);
+    check_sample_terms(&panda::Model::default(), 104);
+}

@@ -270,6 +270,23 @@ pub trait Model<const N: usize, const M: usize>: Sync {
         self.terms(q, qd, t, out);
         self.joint_force_map(q, qd, f0, f1);
     }
+    /// What a recorded sample reads at one state: [`Model::constraints`],
+    /// [`Model::constraint_jacobian`] and the kinetic and potential energies (returned in that
+    /// order); generated models compute them in one pass, sharing the angles' sines and cosines
+    /// and the links' rotations.
+    fn sample_terms(
+        &self,
+        q: &[f64; N],
+        qd: &[f64; N],
+        t: f64,
+        phi: &mut [f64; M],
+        a: &mut [[f64; N]; M],
+        phi_t: &mut [f64; M],
+    ) -> (f64, f64) {
+        self.constraints(q, t, phi);
+        self.constraint_jacobian(q, t, a, phi_t);
+        (self.kinetic_energy(q, qd), self.potential_energy(q))
+    }
     /// Joint wrenches by Newton-Euler at `(q, qd, qdd)` with gravity.
     fn joint_wrenches(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], out: &mut [Wrench; N]);
 }

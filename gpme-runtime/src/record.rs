@@ -71,8 +71,7 @@ impl<const N: usize, const M: usize> Sample<N, M> {
             power[j] = required[j] * s.qd[j];
         }
         let (mut phi, mut a, mut phi_t) = ([0.0; M], [[0.0; N]; M], [0.0; M]);
-        model.constraints(&s.q, s.t, &mut phi);
-        model.constraint_jacobian(&s.q, s.t, &mut a, &mut phi_t);
+        let (kinetic_energy, potential_energy) = model.sample_terms(&s.q, &s.qd, s.t, &mut phi, &mut a, &mut phi_t);
         let mut phi_dot = phi_t;
         for k in 0..M {
             phi_dot[k] += gpme::dot(&a[k], &s.qd);
@@ -95,8 +94,8 @@ impl<const N: usize, const M: usize> Sample<N, M> {
             phi,
             phi_dot,
             friction_iterations: e.friction_iterations,
-            kinetic_energy: model.kinetic_energy(&s.q, &s.qd),
-            potential_energy: model.potential_energy(&s.q),
+            kinetic_energy,
+            potential_energy,
         })
     }
 

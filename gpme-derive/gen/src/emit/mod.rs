@@ -90,8 +90,8 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
         ops_items.push(quote! {
             (#fname, ::gpme::runtime::OpCounts { adds: #adds, muls: #muls, divs: #divs, calls: #calls })
         });
-        // The union of two functions printed above: counted, not printed again.
-        let printed = fname != "terms_and_joint_force_map";
+        // Unions of functions printed above: counted, not printed again.
+        let printed = !matches!(fname, "terms_and_joint_force_map" | "sample_terms");
         if options.equations && printed {
             text.push_str(&format!("## {fname} ({adds} adds, {muls} muls, {divs} divs, {calls} calls)\n{t}\n"));
             latex.push_str(&format!("% {fname}\n\\begin{{aligned}}\n{l}\\end{{aligned}}\n\n"));
@@ -120,6 +120,9 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
             }
             "terms_and_joint_force_map" => {
                 quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, path: &::gpme::runtime::PathParameter, out: &mut ::gpme::runtime::Terms<N, M>, f0: &mut [[f64; 3]; N], f1: &mut [[[f64; N]; 3]; N]) }
+            }
+            "sample_terms" => {
+                quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, path: &::gpme::runtime::PathParameter, phi: &mut [f64; M], a: &mut [[f64; N]; M], phi_t: &mut [f64; M], energy: &mut [f64; 2]) }
             }
             "joint_force_map" => {
                 quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], f0: &mut [[f64; 3]; N], f1: &mut [[[f64; N]; 3]; N]) }
@@ -331,6 +334,11 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
                 #[inline] fn inverse_dynamics(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], tau: &mut [f64; N]) { inverse_dynamics(&self.params, q, qd, qdd, tau) }
                 #[inline] fn joint_force_map(&self, q: &[f64; N], qd: &[f64; N], f0: &mut [[f64; 3]; N], f1: &mut [[[f64; N]; 3]; N]) { joint_force_map(&self.params, q, qd, f0, f1) }
                 #[inline] fn terms_and_joint_force_map(&self, q: &[f64; N], qd: &[f64; N], t: f64, out: &mut ::gpme::runtime::Terms<N, M>, f0: &mut [[f64; 3]; N], f1: &mut [[[f64; N]; 3]; N]) { terms_and_joint_force_map(&self.params, q, qd, t, &self.path(t), out, f0, f1) }
+                #[inline] fn sample_terms(&self, q: &[f64; N], qd: &[f64; N], t: f64, phi: &mut [f64; M], a: &mut [[f64; N]; M], phi_t: &mut [f64; M]) -> (f64, f64) {
+                    let mut energy = [0.0; 2];
+                    sample_terms(&self.params, q, qd, t, &self.path(t), phi, a, phi_t, &mut energy);
+                    (energy[0], energy[1])
+                }
                 #[inline] fn joint_wrenches(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], out: &mut [::gpme::runtime::Wrench; N]) { joint_wrenches(&self.params, q, qd, qdd, out) }
             }
         }

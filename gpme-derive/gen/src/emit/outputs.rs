@@ -63,7 +63,7 @@ pub(super) fn functions(eq: &Equations, model: &Model) -> Vec<Function> {
         }
         jac.push((quote! { phi_t[#k] }, format!("Phi_t[{k}]"), eq.phi_t[k]));
     }
-    fs.push(Function { name: "constraint_jacobian".into(), outputs: jac });
+    fs.push(Function { name: "constraint_jacobian".into(), outputs: jac.clone() });
     fs.push(Function { name: "constraint_bias".into(), outputs: vector("b", &eq.b) });
     for (k, p) in eq.points.iter().enumerate() {
         let name = model.points[k].name.to_string();
@@ -83,6 +83,14 @@ pub(super) fn functions(eq: &Equations, model: &Model) -> Vec<Function> {
     }
     fs.push(Function { name: "kinetic_energy".into(), outputs: vec![(quote! { out }, "E_k".into(), eq.kinetic)] });
     fs.push(Function { name: "potential_energy".into(), outputs: vec![(quote! { out }, "E_p".into(), eq.potential)] });
+    // What a recorded sample reads: one pass computes the angles' sines and cosines and the
+    // links' rotations once for the residuals, the constraint Jacobian and both energies.
+    let mut sample: Vec<_> =
+        eq.phi.iter().enumerate().map(|(k, &id)| (quote! { phi[#k] }, format!("Phi[{k}]"), id)).collect();
+    sample.extend(jac);
+    sample.push((quote! { energy[0] }, "E_k".into(), eq.kinetic));
+    sample.push((quote! { energy[1] }, "E_p".into(), eq.potential));
+    fs.push(Function { name: "sample_terms".into(), outputs: sample });
     fs.push(Function { name: "inverse_dynamics".into(), outputs: vector("tau", &eq.torques) });
     let mut wr = Vec::new();
     for (i, w) in eq.wrenches.iter().enumerate() {
