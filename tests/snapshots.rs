@@ -45,3 +45,19 @@ fn the_terms_and_the_joint_force_map_share_their_work() {
         assert!(both < terms + map, "{}: {both} against {terms} + {map}", info.name);
     }
 }
+
+/// A recorded sample takes the residuals, the constraint Jacobian and both energies from one
+/// generated function; it is worth having only while they share work (and a model without it
+/// counts `usize::MAX`).
+#[test]
+fn the_sample_terms_share_their_work() {
+    for info in [&gpme_models::paper_4link::INFO, &gpme_models::puma560_circle::INFO, &gpme_models::panda::INFO] {
+        let apart: usize = ["constraints", "constraint_jacobian", "kinetic_energy", "potential_energy"]
+            .iter()
+            .map(|f| ops(info, f))
+            .sum();
+        let one = ops(info, "sample_terms");
+        eprintln!("{}: {apart} apart -> {one} in one pass", info.name);
+        assert!(one < apart, "{}: {one} against {apart}", info.name);
+    }
+}

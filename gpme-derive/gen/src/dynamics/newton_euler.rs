@@ -1,5 +1,5 @@
-//! Newton-Euler over arena ids, in the joint frames of [`crate::chain`]: joint forces (h, g,
-//! inverse dynamics, mass-matrix columns) and the joint wrenches.
+//! Newton-Euler over arena ids, in the joint frames of [`crate::chain`], about their origins: the
+//! generalised forces (h, inverse dynamics, mass-matrix columns) and the joint wrenches.
 
 use super::inertia::Inertia;
 use crate::chain::Chain;
@@ -72,9 +72,10 @@ pub(super) fn link_motions(
     out
 }
 
-/// Newton-Euler in joint frames, from the links' inertias about their joint-frame origins (their
-/// own for the wrenches, regrouped ones for joint forces alone). `qd`/`qdd` may be zero nodes;
-/// `g` is the gravity vector.
+/// Newton-Euler in joint frames, from the links' inertias about their joint-frame origins: their
+/// own for the wrenches (and the joint-force map taken from them), regrouped ones when only the
+/// components along the joint axes are read (h, the torques, M's columns). `qd`/`qdd` may be
+/// zero nodes; `g` is the gravity vector.
 pub(super) fn newton_euler(
     a: &mut Arena,
     chain: &Chain,
