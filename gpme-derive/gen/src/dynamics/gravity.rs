@@ -13,8 +13,8 @@ use crate::linalg::{mat_t_vec, mat_vec, v_add, v_scale, Frame, V3};
 use crate::model::JointKind;
 
 /// g(q) from the links' masses and first moments about their joint-frame origins (their own or
-/// regrouped ones), with `g` the gravity vector in base axes, on the same side as M qdd (as Newton-Euler
-/// with `qd = qdd = 0` gives it: the base accelerating at `-g`).
+/// regrouped ones), with `g` the gravity vector in base axes, on the same side as M qdd (as
+/// Newton-Euler with `qd = qdd = 0` gives it: the base accelerating at `-g`).
 pub(super) fn gravity(a: &mut Arena, chain: &Chain, frames: &[Frame], bodies: &[Inertia], g: V3) -> Vec<Id> {
     let n = chain.links.len();
     // The base's acceleration in every joint frame's axes.
