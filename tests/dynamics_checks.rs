@@ -1,7 +1,7 @@
 //! Checks of generated models on their own: finite differences, symmetry and definiteness of M,
 //! energy, and the planar arm's textbook closed form.
 
-use gpme::runtime::{Model, PointKinematics, Terms};
+use gpme::runtime::{Model, PointKinematics, Projected, Terms};
 use gpme_models::{panda, paper_4link, planar_2r, puma560};
 use gpme_tests::{rel_diff, Rng};
 use nalgebra::DMatrix;
@@ -297,4 +297,73 @@ fn sample_terms_in_one_pass_give_what_the_functions_give_apart() {
     check_sample_terms(&gpme_models::paper_4link_timed::Model::default(), 102);
     check_sample_terms(&gpme_models::puma560_circle::Model::default(), 103);
     check_sample_terms(&panda::Model::default(), 104);
+}
+
+/// The projection of eq. (12) a generated model computes with its terms (`K_dc^-1` by its
+/// adjugate) is the runtime's numeric projection of those terms (by LU), and the one-pass
+/// versions give what `terms` and `terms_and_joint_force_map` give. `projects` says whether the
+/// model computes it (one to three constraints) or leaves it to the runtime.
+fn check_projection<const N: usize, const M: usize>(model: &impl Model<N, M>, projects: bool, seed: u64) {
+    let split = model.split().unwrap();
+    let n = N - M;
+    let mut rng = Rng::new(seed);
+    let mut checked = 0;
+    for _ in 0..200 {
+        let q: [f64; N] = arr(&rng.vec(N, -3.0, 3.0));
+        let qd: [f64; N] = arr(&rng.vec(N, -2.0, 2.0));
+        let t = rng.vec(1, 0.0, 1.0)[0];
+        let mut terms = Terms::<N, M>::default();
+        model.terms(&q, &qd, t, &mut terms);
+        let (mut one, mut generated) = (Terms::<N, M>::default(), Projected::<N, M>::default());
+        assert_eq!(model.projected_terms(&q, &qd, t, &mut one, &mut generated), projects);
+        let (mut two, mut with_map) = (Terms::<N, M>::default(), Projected::<N, M>::default());
+        let (mut f0, mut f1) = ([[0.0; 3]; N], [[[0.0; N]; 3]; N]);
+        let claimed = model.projected_terms_and_joint_force_map(&q, &qd, t, &mut two, &mut with_map, &mut f0, &mut f1);
+        assert_eq!(claimed, projects);
+        if !projects {
+            return;
+        }
+        // A K_dc close to singular amplifies the round-off of either way; those states say
+        // nothing about the formulas.
+        let Ok(numeric) = gpme::runtime::gpme::project(&terms, &split) else { continue };
+        let kdc_scale = (0..M).flat_map(|k| split.dependent().map(|l| terms.a[k][l].abs())).fold(0.0, f64::max);
+        if numeric.kdc_det.abs() < 1e-3 * kdc_scale.powi(M as i32) {
+            continue;
+        }
+        checked += 1;
+        let flat_terms = |t: &Terms<N, M>| -> Vec<f64> {
+            let rows = t.mass.iter().flatten().chain(t.a.iter().flatten());
+            rows.chain(&t.coriolis).chain(&t.gravity).chain(&t.b).copied().collect()
+        };
+        assert!(rel_diff(&flat_terms(&one), &flat_terms(&terms)) < 1e-13, "terms in one pass with the projection");
+        assert!(rel_diff(&flat_terms(&two), &flat_terms(&terms)) < 1e-13, "terms in one pass with projection and map");
+        let (mut g0, mut g1) = ([[0.0; 3]; N], [[[0.0; N]; 3]; N]);
+        model.terms_and_joint_force_map(&q, &qd, t, &mut Terms::default(), &mut g0, &mut g1);
+        let map = |f0: &[[f64; 3]; N], f1: &[[[f64; N]; 3]; N]| -> Vec<f64> {
+            f0.iter().flatten().chain(f1.iter().flatten().flatten()).copied().collect()
+        };
+        assert!(rel_diff(&map(&f0, &f1), &map(&g0, &g1)) < 1e-13, "the force map in one pass with the projection");
+        // The entries a solve reads: D and T' M over the independent columns, the lower triangle.
+        let read = |p: &Projected<N, M>| -> Vec<f64> {
+            let mut v = vec![p.kdc_det];
+            v.extend(p.kdc_inv.iter().flatten());
+            v.extend(p.d.iter().flat_map(|row| row[..n].to_vec()));
+            v.extend((0..n).flat_map(|r| p.mass[r][..=r].to_vec()));
+            v.extend(p.mass_dependent[..n].iter().flatten());
+            v
+        };
+        let (generated, with_map, numeric) = (read(&generated), read(&with_map), read(&numeric));
+        assert!(rel_diff(&generated, &numeric) < 1e-9, "at q = {q:?}:\n{generated:?}\nvs\n{numeric:?}");
+        assert!(rel_diff(&with_map, &generated) < 1e-13, "the projection in one pass with the force map");
+    }
+    assert!(checked >= 150, "only {checked} of 200 states were well conditioned");
+}
+
+#[test]
+fn generated_projections_of_eq_12_are_the_numeric_projections_of_the_terms() {
+    check_projection(&paper_4link::Model::default(), true, 111);
+    check_projection(&gpme_models::paper_4link_timed::Model::default(), true, 112);
+    check_projection(&gpme_models::planar_2r_line::Model::default(), true, 113);
+    check_projection(&puma560::Model::default(), false, 114);
+    check_projection(&gpme_models::puma560_circle::Model::default(), false, 115);
 }

@@ -61,3 +61,30 @@ fn the_sample_terms_share_their_work() {
         assert!(one < apart, "{}: {one} against {apart}", info.name);
     }
 }
+
+/// A stage takes eq. (12) projected onto the split from one generated function with the terms;
+/// it is worth having only while the projection costs fewer operations there than the
+/// runtime's numeric projection of the same sizes does (LU of `K_dc`, `M + n` solves for
+/// `K_dc^-1` and `D`, then `M T`, `T' M T` and `T' M` at the dependent columns).
+#[test]
+fn the_generated_projection_costs_less_than_the_numeric_one() {
+    let numeric = |n_all: usize, m: usize| -> usize {
+        let n = n_all - m;
+        let lu: usize = (0..m).map(|k| (m - k - 1) * (1 + 2 * (m - k - 1))).sum::<usize>() + m;
+        let solve = 2 * m * m - m;
+        lu + (m + n) * solve + n_all * n * 2 * m + n * (n + 1) * m + n * m * 2 * m
+    };
+    let models = [
+        (&gpme_models::paper_4link::INFO, 4, 2),
+        (&gpme_models::paper_4link_timed::INFO, 4, 3),
+        (&gpme_models::planar_2r_line::INFO, 2, 2),
+    ];
+    for (info, n_all, m) in models {
+        let extra = ops(info, "projected_terms").saturating_sub(ops(info, "terms"));
+        let with_map =
+            ops(info, "projected_terms_and_joint_force_map").saturating_sub(ops(info, "terms_and_joint_force_map"));
+        let by_runtime = numeric(n_all, m);
+        eprintln!("{}: the projection adds {extra} (with the map {with_map}); numerically {by_runtime}", info.name);
+        assert!(extra < by_runtime && with_map < by_runtime, "{}: {extra}, {with_map} against {by_runtime}", info.name);
+    }
+}

@@ -15,6 +15,10 @@
 //! the independent velocities to all of them) eq. (12) is the symmetric positive definite
 //! system `(T' M T) qdd_ic = T' (F - M c)` in the independent accelerations alone: it is solved
 //! so, by Cholesky, rather than as one `N`-by-`N` system with pivoting (the same equations).
+//! What a solve needs of one state, `D`, `T' M T`, `T' M` at the dependent columns and
+//! `K_dc^-1`, is a [`Projected`]: a generated model with one to three constraints derives it
+//! with its terms (`K_dc^-1` by its adjugate, [`crate::Model::projected_terms`]), and
+//! [`project`] computes it from the terms for every other model.
 //!
 //! The multiplier form `[M A'; A 0][qdd; -lambda] = [F; -b]` is not in the paper; it is here as
 //! an independent check of eq. (12) and for the constraint forces: `lambda` are the Lagrange
@@ -29,8 +33,8 @@
 //! dependent coordinate of `paper_4link`, which acts only through `D'`, dissipates exactly its
 //! power `c qd^2` (`tests/reference_dynamics.rs`).
 
-use crate::linalg::{Cholesky, Lu, Singular};
-use crate::model::{fixed_split, FixedSplit};
+use crate::linalg::{Cholesky, Lu, Singular, PIVOT_TOLERANCE};
+use crate::model::{fixed_split, FixedSplit, Projected};
 use crate::Terms;
 
 /// `D[l][i] = d qd_(dependent l) / d qd_i` for independent coordinates `i` (zero elsewhere).
@@ -74,19 +78,9 @@ pub fn velocity_map<const N: usize, const M: usize>(
     split: Split,
 ) -> Result<VelocityMap<N, M>, Singular> {
     let fixed = fixed_split::<N, M>(split.independent, split.dependent).ok_or(Singular { column: 0 })?;
-    Ok(kdc_and_velocity_map(a, &fixed.independent, &fixed.dependent)?.1)
-}
-
-/// `K_dc` factorised, and `D`, over a split of fixed size.
-#[inline(always)]
-fn kdc_and_velocity_map<const N: usize, const M: usize>(
-    a: &[[f64; N]; M],
-    independent: &[usize; N],
-    dependent: &[usize; M],
-) -> Result<(Lu<M>, VelocityMap<N, M>), Singular> {
-    let lu = kdc_of(a, dependent)?;
+    let lu = kdc_of(a, &fixed.dependent)?;
     let mut d = [[0.0; N]; M];
-    for &i in &independent[..N.saturating_sub(M)] {
+    for &i in fixed.independent() {
         let mut col = [0.0; M];
         for k in 0..M {
             col[k] = -a[k][i];
@@ -96,22 +90,80 @@ fn kdc_and_velocity_map<const N: usize, const M: usize>(
             d[l][i] = col[l];
         }
     }
-    Ok((lu, d))
+    Ok(d)
 }
 
-/// Eq. (12) assembled and factorised at one state; the right-hand side can be re-solved for
-/// different forces (the friction loop changes only `Q`).
+/// Eq. (12) projected onto a split numerically from the terms (a generated model with one to
+/// three constraints computes the same with its terms, [`crate::Model::projected_terms`]). Fails
+/// when `K_dc` is singular.
+#[inline(always)]
+pub fn project<const N: usize, const M: usize>(
+    terms: &Terms<N, M>,
+    split: &FixedSplit<N, M>,
+) -> Result<Projected<N, M>, GpmeError> {
+    let n = N.saturating_sub(M);
+    let FixedSplit { independent, dependent } = *split;
+    let lu = kdc_of(&terms.a, &dependent).map_err(|_| GpmeError::SingularKdc)?;
+    let mut p = Projected::<N, M> { kdc_det: lu.determinant(), ..Default::default() };
+    for m in 0..M {
+        let mut col = [0.0; M];
+        col[m] = 1.0;
+        lu.solve(&mut col);
+        for l in 0..M {
+            p.kdc_inv[l][m] = col[l];
+        }
+    }
+    for r in 0..n {
+        let mut col = [0.0; M];
+        for k in 0..M {
+            col[k] = -terms.a[k][independent[r]];
+        }
+        lu.solve(&mut col);
+        for l in 0..M {
+            p.d[l][r] = col[l];
+        }
+    }
+    let m = &terms.mass;
+    // M T, column r: M[:, i_r] + sum_l M[:, k_l] D[l][r].
+    let mut mt = [[0.0; N]; N];
+    for c in 0..N {
+        for r in 0..n {
+            let mut v = m[c][independent[r]];
+            for l in 0..M {
+                v += m[c][dependent[l]] * p.d[l][r];
+            }
+            mt[c][r] = v;
+        }
+    }
+    // T' (M T) and T' M[:, k]: row r is row i_r plus D[l][r] times row k_l.
+    for r in 0..n {
+        for c in 0..=r {
+            let mut v = mt[independent[r]][c];
+            for l in 0..M {
+                v += p.d[l][r] * mt[dependent[l]][c];
+            }
+            p.mass[r][c] = v;
+        }
+        for j in 0..M {
+            let mut v = m[independent[r]][dependent[j]];
+            for l in 0..M {
+                v += p.d[l][r] * m[dependent[l]][dependent[j]];
+            }
+            p.mass_dependent[r][j] = v;
+        }
+    }
+    Ok(p)
+}
+
+/// Eq. (12) factorised at one state: the projected mass matrix by Cholesky over a
+/// [`Projected`]; the right-hand side can be re-solved for different forces (the friction loop
+/// changes only `Q`).
 #[derive(Clone, Copy, Debug)]
-pub struct Gpme<const N: usize, const M: usize> {
-    /// The split ([`FixedSplit`]).
-    independent: [usize; N],
-    dependent: [usize; M],
-    kdc: Lu<M>,
-    d: VelocityMap<N, M>,
+pub struct Gpme<'a, const N: usize, const M: usize> {
+    split: FixedSplit<N, M>,
+    projected: &'a Projected<N, M>,
     /// `T' M T` over the independent coordinates, factorised.
     reduced: Cholesky<N>,
-    /// `M[c][k]` for the dependent coordinates `k` (row `l` of `split.dependent`): `M c`.
-    mass_dependent: [[f64; M]; N],
 }
 
 /// Why eq. (12) could not be solved.
@@ -127,57 +179,36 @@ pub enum GpmeError {
     Split,
 }
 
-impl<const N: usize, const M: usize> Gpme<N, M> {
-    pub fn assemble(terms: &Terms<N, M>, split: Split) -> Result<Gpme<N, M>, GpmeError> {
-        let fixed = fixed_split::<N, M>(split.independent, split.dependent).ok_or(GpmeError::Split)?;
-        Gpme::assemble_fixed(terms, &fixed)
-    }
-
-    /// [`Gpme::assemble`] over a split of fixed size; inlined, so that a split known at compile
-    /// time ([`crate::Model::split`] of a generated model) indexes with constants.
+impl<'a, const N: usize, const M: usize> Gpme<'a, N, M> {
+    /// Factorises a projection of eq. (12) over `split` at a state whose constraint rows are
+    /// `a`. `K_dc` counts as singular where `|det K_dc|` is at most [`PIVOT_TOLERANCE`] times
+    /// its largest entry to the power `M` (for a projection from [`project`], whose
+    /// LU has already passed the same tolerance pivot by pivot, that rarely differs).
+    /// Inlined, so that a split known at compile time ([`crate::Model::split`] of a generated
+    /// model) indexes with constants.
     #[inline(always)]
-    pub fn assemble_fixed(terms: &Terms<N, M>, split: &FixedSplit<N, M>) -> Result<Gpme<N, M>, GpmeError> {
+    pub fn factor(
+        projected: &'a Projected<N, M>,
+        a: &[[f64; N]; M],
+        split: &FixedSplit<N, M>,
+    ) -> Result<Gpme<'a, N, M>, GpmeError> {
+        let mut scale = 0.0f64;
+        for row in a {
+            for &k in &split.dependent {
+                scale = scale.max(row[k].abs());
+            }
+        }
+        let mut tolerance = 1.0;
+        for _ in 0..M {
+            tolerance *= scale;
+        }
+        let det = projected.kdc_det.abs();
+        if det.is_nan() || det <= PIVOT_TOLERANCE * tolerance {
+            return Err(GpmeError::SingularKdc);
+        }
         let n = N.saturating_sub(M);
-        let FixedSplit { independent, dependent } = *split;
-        let (kdc, d) = kdc_and_velocity_map(&terms.a, &independent, &dependent).map_err(|_| GpmeError::SingularKdc)?;
-        let m = &terms.mass;
-        // M T, column r for the independent coordinate i_r: M[:, i_r] + sum_l M[:, k_l] D[l][i_r].
-        let mut mt = [[0.0; N]; N];
-        let mut mass_dependent = [[0.0; M]; N];
-        for c in 0..N {
-            for l in 0..M {
-                mass_dependent[c][l] = m[c][dependent[l]];
-            }
-            for r in 0..n {
-                let i = independent[r];
-                let mut v = m[c][i];
-                for l in 0..M {
-                    v += mass_dependent[c][l] * d[l][i];
-                }
-                mt[c][r] = v;
-            }
-        }
-        // T' (M T): row r is row i_r of M T plus D[l][i_r] times row k_l; symmetric, so the
-        // lower triangle is all the factorisation reads.
-        let mut s = [[0.0; N]; N];
-        for r in 0..n {
-            let i = independent[r];
-            for c in 0..=r {
-                let mut v = mt[i][c];
-                for l in 0..M {
-                    v += d[l][i] * mt[dependent[l]][c];
-                }
-                s[r][c] = v;
-                s[c][r] = v;
-            }
-        }
-        let reduced = Cholesky::new_partial(&s, n).map_err(|_| GpmeError::SingularSystem)?;
-        Ok(Gpme { independent, dependent, kdc, d, reduced, mass_dependent })
-    }
-
-    /// `D = dqd_dc/dqd_ic` at this state.
-    pub fn velocity_map(&self) -> &VelocityMap<N, M> {
-        &self.d
+        let reduced = Cholesky::new_partial(&projected.mass, n).map_err(|_| GpmeError::SingularSystem)?;
+        Ok(Gpme { split: *split, projected, reduced })
     }
 
     /// `qdd` for generalised forces `f = Q - h - g` and constraint bias `b`.
@@ -189,25 +220,18 @@ impl<const N: usize, const M: usize> Gpme<N, M> {
     /// new forces (the friction loop): `c = -K_dc^-1 b` and `T' M c`.
     #[inline(always)]
     pub fn bias(&self, b: &[f64; M]) -> Bias<N, M> {
+        let p = self.projected;
         let mut c = [0.0; M];
-        for k in 0..M {
-            c[k] = -b[k];
-        }
-        self.kdc.solve(&mut c);
-        let mut mc = [0.0; N];
-        for (row, md) in mc.iter_mut().zip(&self.mass_dependent) {
-            for l in 0..M {
-                *row += md[l] * c[l];
+        for l in 0..M {
+            for k in 0..M {
+                c[l] -= p.kdc_inv[l][k] * b[k];
             }
         }
         let mut tmc = [0.0; N];
         for r in 0..N.saturating_sub(M) {
-            let i = self.independent[r];
-            let mut v = mc[i];
             for l in 0..M {
-                v += self.d[l][i] * mc[self.dependent[l]];
+                tmc[r] += p.mass_dependent[r][l] * c[l];
             }
-            tmc[r] = v;
         }
         Bias { c, tmc }
     }
@@ -216,27 +240,27 @@ impl<const N: usize, const M: usize> Gpme<N, M> {
     #[inline(always)]
     pub fn solve_with(&self, f: &[f64; N], bias: &Bias<N, M>) -> [f64; N] {
         let n = N.saturating_sub(M);
+        let (p, FixedSplit { independent, dependent }) = (self.projected, &self.split);
         // T' (f - M c) over the independent coordinates, then the reduced system.
         let mut x = [0.0; N];
         for r in 0..n {
-            let i = self.independent[r];
-            let mut v = f[i] - bias.tmc[r];
+            let mut v = f[independent[r]] - bias.tmc[r];
             for l in 0..M {
-                v += self.d[l][i] * f[self.dependent[l]];
+                v += p.d[l][r] * f[dependent[l]];
             }
             x[r] = v;
         }
         self.reduced.solve_first(&mut x, n);
         let mut qdd = [0.0; N];
         for r in 0..n {
-            qdd[self.independent[r]] = x[r];
+            qdd[independent[r]] = x[r];
         }
         for l in 0..M {
             let mut v = bias.c[l];
             for r in 0..n {
-                v += self.d[l][self.independent[r]] * x[r];
+                v += p.d[l][r] * x[r];
             }
-            qdd[self.dependent[l]] = v;
+            qdd[dependent[l]] = v;
         }
         qdd
     }
@@ -324,19 +348,36 @@ mod tests {
     /// Two unit masses held at equal speed (`A = [1, -1]`) and pushed by `f = (3, 1)`: the
     /// constraint force is internal, so the accelerations sum to 4, and `A qdd = -b`.
     #[test]
-    fn the_reduced_system_solves_eq_12_and_a_split_of_the_wrong_size_is_refused() {
+    fn the_reduced_system_solves_eq_12_and_a_split_of_the_wrong_size_is_refused_by_eq_11() {
         let terms = Terms::<2, 1> { mass: [[1.0, 0.0], [0.0, 1.0]], a: [[1.0, -1.0]], ..Default::default() };
-        let split = Split { independent: &[0], dependent: &[1] };
-        let g = Gpme::assemble(&terms, split).unwrap();
+        let split = fixed_split::<2, 1>(&[0], &[1]).unwrap();
+        let projected = project(&terms, &split).unwrap();
+        let g = Gpme::factor(&projected, &terms.a, &split).unwrap();
         let qdd = g.solve(&[3.0, 1.0], &[0.5]);
         assert!((qdd[0] - qdd[1] + 0.5).abs() < 1e-15, "{qdd:?}");
         assert!((qdd[0] + qdd[1] - 4.0).abs() < 1e-15, "{qdd:?}");
         let refused = |independent: &'static [usize], dependent: &'static [usize]| {
-            Gpme::assemble(&terms, Split { independent, dependent }).err()
+            velocity_map(&terms.a, Split { independent, dependent }).is_err()
         };
-        assert_eq!(refused(&[0, 1], &[]), Some(GpmeError::Split));
-        assert_eq!(refused(&[0], &[2]), Some(GpmeError::Split));
-        assert_eq!(refused(&[0], &[0]), Some(GpmeError::Split));
+        assert!(refused(&[0, 1], &[]) && refused(&[0], &[2]) && refused(&[0], &[0]));
+    }
+
+    /// A `K_dc` that is zero is refused by the numeric projection's LU, and a projection that
+    /// says its determinant is zero (or tiny against `K_dc`'s entries, or NaN) by the
+    /// factorisation.
+    #[test]
+    fn a_singular_kdc_is_refused_by_the_projection_and_by_the_factorisation() {
+        let split = fixed_split::<2, 1>(&[0], &[1]).unwrap();
+        let flat = Terms::<2, 1> { mass: [[1.0, 0.0], [0.0, 1.0]], a: [[1.0, 0.0]], ..Default::default() };
+        assert_eq!(project(&flat, &split).err(), Some(GpmeError::SingularKdc));
+        let terms = Terms::<2, 1> { a: [[1.0, -1.0]], ..flat };
+        let good = project(&terms, &split).unwrap();
+        assert_eq!(good.kdc_det, -1.0);
+        assert!(Gpme::factor(&good, &terms.a, &split).is_ok());
+        for det in [0.0, 1e-13, f64::NAN] {
+            let bad = Projected { kdc_det: det, ..good };
+            assert_eq!(Gpme::factor(&bad, &terms.a, &split).err(), Some(GpmeError::SingularKdc), "{det}");
+        }
     }
 
     /// `K_dc` is the dependent columns of `A`, in the split's order.

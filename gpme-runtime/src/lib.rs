@@ -41,7 +41,7 @@ pub use drive::{Drive, Forces, Profile};
 pub use lugre::LuGre;
 pub use model::{
     fixed_split, Convention, FixedSplit, JointKind, Model, ModelInfo, OpCounts, ParamInfo, PointInfo, PointKinematics,
-    Terms, UnknownParam, Untimed, Wrench,
+    Projected, Terms, UnknownParam, Untimed, Wrench,
 };
 #[cfg(feature = "std")]
 pub use record::VecRecorder;

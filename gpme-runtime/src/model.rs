@@ -192,6 +192,38 @@ impl<const N: usize, const M: usize> Default for Terms<N, M> {
     }
 }
 
+/// Eq. (12) projected onto the declared split at one state (see [`crate::gpme`]): what a stage
+/// factorises and solves with. Row and column `r < N - M` stand for the independent coordinate
+/// `split.independent()[r]`, `l < M` for the dependent `split.dependent()[l]`; entries past
+/// those are not read.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Projected<const N: usize, const M: usize> {
+    /// `det K_dc`; eq. (11) holds only where it is not zero (one for `M = 0`).
+    pub kdc_det: f64,
+    /// `K_dc^-1`, which turns the constraint bias (with whatever a stabilisation adds to it)
+    /// into the dependent accelerations `c = -K_dc^-1 b`.
+    pub kdc_inv: [[f64; M]; M],
+    /// `D[l][r] = d qd_l / d qd_r` (eq. 11).
+    pub d: [[f64; N]; M],
+    /// `T' M T` with `T = [I; D]`: the lower triangle (`c <= r`) of its leading `N - M` block.
+    pub mass: [[f64; N]; N],
+    /// `(T' M)[r][l]`, the projected mass matrix's columns at the dependent coordinates, which
+    /// give the bias's part `T' M c`.
+    pub mass_dependent: [[f64; M]; N],
+}
+
+impl<const N: usize, const M: usize> Default for Projected<N, M> {
+    fn default() -> Self {
+        Projected {
+            kdc_det: 1.0,
+            kdc_inv: [[0.0; M]; M],
+            d: [[0.0; N]; M],
+            mass: [[0.0; N]; N],
+            mass_dependent: [[0.0; M]; N],
+        }
+    }
+}
+
 /// A time law was given to a model without timed patterns.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Untimed;
@@ -286,6 +318,38 @@ pub trait Model<const N: usize, const M: usize>: Sync {
         self.constraints(q, t, phi);
         self.constraint_jacobian(q, t, a, phi_t);
         (self.kinetic_energy(q, qd), self.potential_energy(q))
+    }
+    /// [`Model::terms`] and eq. (12) projected onto the declared split ([`Projected`]), what a
+    /// stage solves with. `false` when the model does not compute the projection (the default):
+    /// the caller then projects the terms itself ([`crate::gpme::project`]). Generated models with
+    /// one to three constraints compute it in the same pass as the terms, `K_dc^-1` by its
+    /// adjugate.
+    fn projected_terms(
+        &self,
+        q: &[f64; N],
+        qd: &[f64; N],
+        t: f64,
+        out: &mut Terms<N, M>,
+        projected: &mut Projected<N, M>,
+    ) -> bool {
+        let _ = (q, qd, t, out, projected);
+        false
+    }
+    /// [`Model::projected_terms`] and [`Model::joint_force_map`] in one pass, what a stage with
+    /// friction needs; `false` as there.
+    #[allow(clippy::too_many_arguments)]
+    fn projected_terms_and_joint_force_map(
+        &self,
+        q: &[f64; N],
+        qd: &[f64; N],
+        t: f64,
+        out: &mut Terms<N, M>,
+        projected: &mut Projected<N, M>,
+        f0: &mut [[f64; 3]; N],
+        f1: &mut [[[f64; N]; 3]; N],
+    ) -> bool {
+        let _ = (q, qd, t, out, projected, f0, f1);
+        false
     }
     /// Joint wrenches by Newton-Euler at `(q, qd, qdd)` with gravity.
     fn joint_wrenches(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], out: &mut [Wrench; N]);

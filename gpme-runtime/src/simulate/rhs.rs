@@ -1,11 +1,13 @@
 //! The right-hand side at one state: eq. (12) with drives, extra forces and LuGre friction.
 //!
-//! One generated `terms` call gives `M, h, g, A, b` (with friction, `terms_and_joint_force_map`
-//! gives them and the joint-force map in one pass); eq. (12) is factorised once over the model's
-//! split (or the multiplier form is used, see [`Form`]); the friction loop then re-solves only
-//! for new forces.
-//! The warm start of that loop is the only thing kept between calls, which is why this is a
-//! method of the workspace [`Simulation`] rather than a free function.
+//! One generated call gives `M, h, g, A, b` and eq. (12) projected onto the model's split
+//! (`projected_terms`; with friction `projected_terms_and_joint_force_map`, which adds the
+//! joint-force map); a model that does not project gives its terms and [`gpme::project`] projects
+//! them. The projection is factorised once (or the multiplier form is used, see [`Form`]); the
+//! friction loop then re-solves only for new forces.
+//! The warm start of that loop (and scratch for the projection) is all that is kept between
+//! calls, which is why this is a method of the workspace [`Simulation`] rather than a free
+//! function.
 
 use super::friction::{self, ForceMap};
 use super::stabilize::baumgarte_bias;
@@ -70,16 +72,43 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         terms: &mut Terms<N, M>,
     ) -> Result<Solved<N, M>, SimError<N>> {
         let model = p.model;
-        // The friction loop needs the joint-force map at this state too: one pass gives both.
-        let lugre_and_map = match &p.friction {
+        let projected_form = self.settings.form == Form::Projected;
+        let split = match projected_form {
+            true => Some(model.split().ok_or(SimError::Singular {
+                t: s.t,
+                stage_t: s.t,
+                reason: GpmeError::Split,
+                last: *s,
+            })?),
+            false => None,
+        };
+        // One pass gives the terms, the projection of eq. (12) where the model computes it, and
+        // (the friction loop needs it at this state too) the joint-force map.
+        let projected = &mut self.projected;
+        let (lugre_and_map, have_projection) = match &p.friction {
             Some(lugre) => {
                 let mut map = ForceMap { f0: [[0.0; 3]; N], f1: [[[0.0; N]; 3]; N] };
-                model.terms_and_joint_force_map(&s.q, &s.qd, s.t, terms, &mut map.f0, &mut map.f1);
-                Some((lugre, map))
+                let have = projected_form
+                    && model.projected_terms_and_joint_force_map(
+                        &s.q,
+                        &s.qd,
+                        s.t,
+                        terms,
+                        projected,
+                        &mut map.f0,
+                        &mut map.f1,
+                    );
+                if !have {
+                    model.terms_and_joint_force_map(&s.q, &s.qd, s.t, terms, &mut map.f0, &mut map.f1);
+                }
+                (Some((lugre, map)), have)
             }
             None => {
-                model.terms(&s.q, &s.qd, s.t, terms);
-                None
+                let have = projected_form && model.projected_terms(&s.q, &s.qd, s.t, terms, projected);
+                if !have {
+                    model.terms(&s.q, &s.qd, s.t, terms);
+                }
+                (None, have)
             }
         };
         let terms = &*terms;
@@ -98,15 +127,13 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
                 (mu[j], zdot[j]) = fr[j].coefficient(s.qd[j], s.z[j]);
             }
         }
-        let gpme_sys = match self.settings.form {
-            Form::Projected => Some(
-                model
-                    .split()
-                    .ok_or(GpmeError::Split)
-                    .and_then(|split| Gpme::assemble_fixed(terms, &split))
-                    .map_err(|reason| SimError::Singular { t: s.t, stage_t: s.t, reason, last: *s })?,
-            ),
-            Form::Multipliers => None,
+        let singular = |reason| SimError::Singular { t: s.t, stage_t: s.t, reason, last: *s };
+        if let (Some(split), false) = (&split, have_projection) {
+            *projected = gpme::project(terms, split).map_err(singular)?;
+        }
+        let gpme_sys = match &split {
+            Some(split) => Some(Gpme::factor(projected, &terms.a, split).map_err(singular)?),
+            None => None,
         };
         // The bias is the same for every solve of this stage: its part is computed once.
         let projected = gpme_sys.as_ref().map(|g| (g, g.bias(&bias)));
@@ -117,9 +144,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             }
             match &projected {
                 Some((g, prepared)) => Ok(g.solve_with(&f, prepared)),
-                None => gpme::multiplier_form(terms, &f, &bias)
-                    .map(|(qdd, _)| qdd)
-                    .map_err(|reason| SimError::Singular { t: s.t, stage_t: s.t, reason, last: *s }),
+                None => gpme::multiplier_form(terms, &f, &bias).map(|(qdd, _)| qdd).map_err(singular),
             }
         };
         let (qdd, friction, normal, iterations) = match &lugre_and_map {

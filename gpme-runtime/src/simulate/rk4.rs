@@ -7,7 +7,7 @@ use super::{finite, Problem, Settings, SimError, Stabilization};
 use crate::drive::Forces;
 use crate::record::{Recorder, Sample};
 use crate::state::{RightHandSide, Stage, State};
-use crate::Model;
+use crate::{Model, Projected};
 
 /// Workspace of a run: the warm start of the friction loop and the run's statistics. It owns
 /// neither the problem nor the state (both are passed in), so one workspace serves a controller
@@ -26,6 +26,9 @@ pub struct Simulation<const N: usize, const M: usize> {
     pub stages: usize,
     pub friction_iterations: usize,
     pub steps: usize,
+    /// Scratch for a stage's projection of eq. (12), kept so that a stage does not clear it:
+    /// every entry a solve reads is written first.
+    pub(super) projected: Projected<N, M>,
 }
 
 impl<const N: usize, const M: usize> Simulation<N, M> {
@@ -38,6 +41,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             stages: 0,
             friction_iterations: 0,
             steps: 0,
+            projected: Projected::default(),
         }
     }
 

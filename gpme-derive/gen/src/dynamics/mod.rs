@@ -27,6 +27,7 @@ mod gravity;
 mod inertia;
 mod newton_euler;
 mod points;
+mod projection;
 
 use constraints::constraint_terms;
 use crba::crba;
@@ -34,6 +35,7 @@ use newton_euler::newton_euler;
 pub use newton_euler::WrenchExpr;
 use points::jacobian_and_drift;
 pub use points::PointExpr;
+pub use projection::{ProjectionExpr, MAX_CONSTRAINTS};
 
 /// Which algorithm produced the mass matrix.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -75,6 +77,9 @@ pub struct Equations {
     pub phi_t: Vec<Id>,
     /// b in A qdd + b = 0 (v and d3 in the paper's eq. 10).
     pub b: Vec<Id>,
+    /// Eq. (12) projected onto the declared split (`projection.rs`); `None` for no constraints
+    /// or more than [`MAX_CONSTRAINTS`].
+    pub projection: Option<ProjectionExpr>,
 }
 
 /// Angular and linear velocity of every joint frame, in its own axes.
@@ -226,6 +231,9 @@ pub fn derive(model: &Model) -> Equations {
     };
 
     let (phi, arows, phi_t, b) = constraint_terms(&mut a, &mut differ, model, &syms, &points);
+    let independent: Vec<usize> = model.independent.iter().map(|c| c.index()).collect();
+    let dependent: Vec<usize> = model.dependent.iter().map(|c| c.index()).collect();
+    let projection = projection::projection(&mut a, &mass, &arows, &independent, &dependent);
     Equations {
         arena: a,
         syms,
@@ -247,5 +255,6 @@ pub fn derive(model: &Model) -> Equations {
         a: arows,
         phi_t,
         b,
+        projection,
     }
 }

@@ -91,7 +91,10 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
             (#fname, ::gpme::runtime::OpCounts { adds: #adds, muls: #muls, divs: #divs, calls: #calls })
         });
         // Unions of functions printed above: counted, not printed again.
-        let printed = !matches!(fname, "terms_and_joint_force_map" | "sample_terms");
+        let printed = !matches!(
+            fname,
+            "terms_and_joint_force_map" | "sample_terms" | "projected_terms" | "projected_terms_and_joint_force_map"
+        );
         if options.equations && printed {
             text.push_str(&format!("## {fname} ({adds} adds, {muls} muls, {divs} divs, {calls} calls)\n{t}\n"));
             latex.push_str(&format!("% {fname}\n\\begin{{aligned}}\n{l}\\end{{aligned}}\n\n"));
@@ -120,6 +123,12 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
             }
             "terms_and_joint_force_map" => {
                 quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, path: &::gpme::runtime::PathParameter, out: &mut ::gpme::runtime::Terms<N, M>, f0: &mut [[f64; 3]; N], f1: &mut [[[f64; N]; 3]; N]) }
+            }
+            "projected_terms" => {
+                quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, path: &::gpme::runtime::PathParameter, out: &mut ::gpme::runtime::Terms<N, M>, projected: &mut ::gpme::runtime::Projected<N, M>) }
+            }
+            "projected_terms_and_joint_force_map" => {
+                quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, path: &::gpme::runtime::PathParameter, out: &mut ::gpme::runtime::Terms<N, M>, projected: &mut ::gpme::runtime::Projected<N, M>, f0: &mut [[f64; 3]; N], f1: &mut [[[f64; N]; 3]; N]) }
             }
             "sample_terms" => {
                 quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, path: &::gpme::runtime::PathParameter, phi: &mut [f64; M], a: &mut [[f64; N]; M], phi_t: &mut [f64; M], energy: &mut [f64; 2]) }
@@ -171,6 +180,20 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
     let point_fns: Vec<_> = model.points.iter().map(|p| format_ident!("point_{}", p.name)).collect();
     let point_idx: Vec<usize> = (0..model.points.len()).collect();
     let cnames: Vec<String> = model.constraints.iter().map(|c| c.name.to_string()).collect();
+    // Where the generator projects eq. (12) itself, the stage takes the projection with the terms.
+    let projected_items = match eq.projection {
+        Some(_) => quote! {
+            #[inline] fn projected_terms(&self, q: &[f64; N], qd: &[f64; N], t: f64, out: &mut ::gpme::runtime::Terms<N, M>, projected: &mut ::gpme::runtime::Projected<N, M>) -> bool {
+                projected_terms(&self.params, q, qd, t, &self.path(t), out, projected);
+                true
+            }
+            #[inline] fn projected_terms_and_joint_force_map(&self, q: &[f64; N], qd: &[f64; N], t: f64, out: &mut ::gpme::runtime::Terms<N, M>, projected: &mut ::gpme::runtime::Projected<N, M>, f0: &mut [[f64; 3]; N], f1: &mut [[[f64; N]; 3]; N]) -> bool {
+                projected_terms_and_joint_force_map(&self.params, q, qd, t, &self.path(t), out, projected, f0, f1);
+                true
+            }
+        },
+        None => quote! {},
+    };
     let indep: Vec<usize> = model.independent.iter().map(|c| c.index()).collect();
     let dep: Vec<usize> = model.dependent.iter().map(|c| c.index()).collect();
     let tip_point = model.tip.map(|k| k.index());
@@ -340,6 +363,7 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
                     (energy[0], energy[1])
                 }
                 #[inline] fn joint_wrenches(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], out: &mut [::gpme::runtime::Wrench; N]) { joint_wrenches(&self.params, q, qd, qdd, out) }
+                #projected_items
             }
         }
     }

@@ -1,6 +1,6 @@
 //! The outputs of every generated function: Rust place, printed name and arena node.
 
-use crate::dynamics::Equations;
+use crate::dynamics::{Equations, ProjectionExpr};
 use crate::expr::Id;
 use crate::model::Model;
 use proc_macro2::TokenStream;
@@ -113,8 +113,42 @@ pub(super) fn functions(eq: &Equations, model: &Model) -> Vec<Function> {
     }
     // A stage with friction needs both: one pass computes what they share (the angles' sines and
     // cosines, the links' rotations and velocities) once.
-    let both = terms.iter().chain(&fm).cloned().collect();
+    let both: Vec<_> = terms.iter().chain(&fm).cloned().collect();
+    // A stage solves with the projection of eq. (12), which shares the terms' work.
+    if let Some(pr) = &eq.projection {
+        let projected = projection(pr);
+        let with_terms = terms.iter().chain(&projected).cloned().collect();
+        let with_both = both.iter().chain(&projected).cloned().collect();
+        fs.push(Function { name: "projected_terms".into(), outputs: with_terms });
+        fs.push(Function { name: "projected_terms_and_joint_force_map".into(), outputs: with_both });
+    }
     fs.push(Function { name: "joint_force_map".into(), outputs: fm });
     fs.push(Function { name: "terms_and_joint_force_map".into(), outputs: both });
     fs
+}
+
+/// The fields of the runtime's `Projected`, written through `projected`.
+fn projection(pr: &ProjectionExpr) -> Vec<(TokenStream, String, Id)> {
+    let mut out = vec![(quote! { projected.kdc_det }, "det_Kdc".to_string(), pr.kdc_det)];
+    for (l, row) in pr.kdc_inv.iter().enumerate() {
+        for (j, &id) in row.iter().enumerate() {
+            out.push((quote! { projected.kdc_inv[#l][#j] }, format!("Kdc_inv[{l}][{j}]"), id));
+        }
+    }
+    for (l, row) in pr.d.iter().enumerate() {
+        for (r, &id) in row.iter().enumerate() {
+            out.push((quote! { projected.d[#l][#r] }, format!("D[{l}][{r}]"), id));
+        }
+    }
+    for (r, row) in pr.mass.iter().enumerate() {
+        for (c, &id) in row.iter().enumerate() {
+            out.push((quote! { projected.mass[#r][#c] }, format!("TMT[{r}][{c}]"), id));
+        }
+    }
+    for (r, row) in pr.mass_dependent.iter().enumerate() {
+        for (l, &id) in row.iter().enumerate() {
+            out.push((quote! { projected.mass_dependent[#r][#l] }, format!("TM_dc[{r}][{l}]"), id));
+        }
+    }
+    out
 }
