@@ -300,10 +300,13 @@ fn sample_terms_in_one_pass_give_what_the_functions_give_apart() {
 }
 
 /// The projection of eq. (12) a generated model computes with its terms (`K_dc^-1` by its
-/// adjugate) is the runtime's numeric projection of those terms (by LU), and the one-pass
-/// versions give what `terms` and `terms_and_joint_force_map` give. `projects` says whether the
-/// model computes it (one to three constraints) or leaves it to the runtime.
+/// adjugate) is the runtime's numeric projection of those terms (by LU), field by field; the
+/// one-pass versions give what `terms` and `terms_and_joint_force_map` give; and whichever
+/// projection a stage uses, its solve is the multiplier form's `qdd` (block elimination on the
+/// terms, no split). `projects` says whether the model computes the projection (one to three
+/// constraints) or leaves it to the runtime.
 fn check_projection<const N: usize, const M: usize>(model: &impl Model<N, M>, projects: bool, seed: u64) {
+    use gpme::runtime::gpme::{multiplier_form, project, Gpme};
     let split = model.split().unwrap();
     let n = N - M;
     let mut rng = Rng::new(seed);
@@ -320,43 +323,76 @@ fn check_projection<const N: usize, const M: usize>(model: &impl Model<N, M>, pr
         let (mut f0, mut f1) = ([[0.0; 3]; N], [[[0.0; N]; 3]; N]);
         let claimed = model.projected_terms_and_joint_force_map(&q, &qd, t, &mut two, &mut with_map, &mut f0, &mut f1);
         assert_eq!(claimed, projects);
-        if !projects {
-            return;
-        }
-        // A K_dc close to singular amplifies the round-off of either way; those states say
-        // nothing about the formulas.
-        let Ok(numeric) = gpme::runtime::gpme::project(&terms, &split) else { continue };
-        let kdc_scale = (0..M).flat_map(|k| split.dependent().map(|l| terms.a[k][l].abs())).fold(0.0, f64::max);
-        if numeric.kdc_det.abs() < 1e-3 * kdc_scale.powi(M as i32) {
-            continue;
-        }
-        checked += 1;
         let flat_terms = |t: &Terms<N, M>| -> Vec<f64> {
             let rows = t.mass.iter().flatten().chain(t.a.iter().flatten());
             rows.chain(&t.coriolis).chain(&t.gravity).chain(&t.b).copied().collect()
         };
-        assert!(rel_diff(&flat_terms(&one), &flat_terms(&terms)) < 1e-13, "terms in one pass with the projection");
-        assert!(rel_diff(&flat_terms(&two), &flat_terms(&terms)) < 1e-13, "terms in one pass with projection and map");
-        let (mut g0, mut g1) = ([[0.0; 3]; N], [[[0.0; N]; 3]; N]);
-        model.terms_and_joint_force_map(&q, &qd, t, &mut Terms::default(), &mut g0, &mut g1);
-        let map = |f0: &[[f64; 3]; N], f1: &[[[f64; N]; 3]; N]| -> Vec<f64> {
-            f0.iter().flatten().chain(f1.iter().flatten().flatten()).copied().collect()
+        if projects {
+            assert!(rel_diff(&flat_terms(&one), &flat_terms(&terms)) < 1e-13, "terms with the projection");
+            assert!(rel_diff(&flat_terms(&two), &flat_terms(&terms)) < 1e-13, "terms with projection and map");
+            let (mut g0, mut g1) = ([[0.0; 3]; N], [[[0.0; N]; 3]; N]);
+            model.terms_and_joint_force_map(&q, &qd, t, &mut Terms::default(), &mut g0, &mut g1);
+            let map = |f0: &[[f64; 3]; N], f1: &[[[f64; N]; 3]; N]| -> Vec<f64> {
+                f0.iter().flatten().chain(f1.iter().flatten().flatten()).copied().collect()
+            };
+            assert!(rel_diff(&map(&f0, &f1), &map(&g0, &g1)) < 1e-13, "the force map with the projection");
+        }
+        let mut numeric = Projected::<N, M>::default();
+        if project(&terms, &split, &mut numeric).is_err() {
+            continue;
+        }
+        // A K_dc close to singular amplifies the round-off of every way; those states say
+        // nothing about the formulas.
+        let norm = |rows: &mut dyn Iterator<Item = Vec<f64>>| {
+            rows.map(|r| r.iter().map(|x| x.abs()).sum::<f64>()).fold(0.0, f64::max)
         };
-        assert!(rel_diff(&map(&f0, &f1), &map(&g0, &g1)) < 1e-13, "the force map in one pass with the projection");
-        // The entries a solve reads: D and T' M over the independent columns, the lower triangle.
-        let read = |p: &Projected<N, M>| -> Vec<f64> {
-            let mut v = vec![p.kdc_det];
-            v.extend(p.kdc_inv.iter().flatten());
-            v.extend(p.d.iter().flat_map(|row| row[..n].to_vec()));
-            v.extend((0..n).flat_map(|r| p.mass[r][..=r].to_vec()));
-            v.extend(p.mass_dependent[..n].iter().flatten());
-            v
+        let kdc = norm(&mut terms.a.iter().map(|row| split.dependent().map(|l| row[l]).to_vec()));
+        if kdc * norm(&mut numeric.kdc_inv.iter().map(|r| r.to_vec())) > 1e3 {
+            continue;
+        }
+        checked += 1;
+        // The entries a solve reads, one field at a time.
+        let fields = |p: &Projected<N, M>| -> [Vec<f64>; 5] {
+            [
+                vec![p.kdc_det],
+                p.kdc_inv.iter().flatten().copied().collect(),
+                p.d.iter().flat_map(|row| row[..n].to_vec()).collect(),
+                (0..n).flat_map(|r| p.mass[r][..=r].to_vec()).collect(),
+                p.mass_dependent[..n].iter().flatten().copied().collect(),
+            ]
         };
-        let (generated, with_map, numeric) = (read(&generated), read(&with_map), read(&numeric));
-        assert!(rel_diff(&generated, &numeric) < 1e-9, "at q = {q:?}:\n{generated:?}\nvs\n{numeric:?}");
-        assert!(rel_diff(&with_map, &generated) < 1e-13, "the projection in one pass with the force map");
+        let used = if projects { generated } else { numeric };
+        if projects {
+            let names = ["det K_dc", "K_dc^-1", "D", "T'MT", "T'M_dc"];
+            for (k, ((g, w), x)) in fields(&generated).iter().zip(&fields(&with_map)).zip(&fields(&numeric)).enumerate()
+            {
+                if g.is_empty() {
+                    continue;
+                }
+                assert!(rel_diff(g, x) < 1e-9, "{} at q = {q:?}: {g:?} vs {x:?}", names[k]);
+                assert!(rel_diff(w, g) < 1e-13, "{} in one pass with the force map", names[k]);
+            }
+        }
+        let f: [f64; N] = arr(&rng.vec(N, -20.0, 20.0));
+        let qdd = Gpme::factor(&used, &terms.a, &split).unwrap().solve(&f, &terms.b);
+        let (by_multipliers, _) = multiplier_form(&terms, &f, &terms.b).unwrap();
+        assert!(rel_diff(&qdd, &by_multipliers) < 1e-8, "at q = {q:?}: {qdd:?} vs {by_multipliers:?}");
     }
     assert!(checked >= 150, "only {checked} of 200 states were well conditioned");
+}
+
+gpme::gpme_model! {
+    /// One constraint (the tip's height), the smallest `K_dc` the generator inverts.
+    pub mod one_constraint {
+        gravity: [0, -9.81, 0];
+        coordinates { q1, q2, q3 }
+        link revolute { theta: q1, a: 1.0, alpha: 0 deg, mass: 1.0, com: [-0.5, 0, 0], inertia: { yy: 0.08, zz: 0.08 } }
+        link revolute { theta: q2, a: 0.7, alpha: 0 deg, mass: 0.8, com: [-0.35, 0, 0], inertia: { yy: 0.03, zz: 0.03 } }
+        link revolute { theta: q3, a: 0.4, alpha: 0 deg, mass: 0.5, com: [-0.2, 0, 0], inertia: { yy: 0.01, zz: 0.01 } }
+        point tip: link 3, [0, 0, 0];
+        constraint height: tip.y - 0.5 = 0;
+        independent { q1, q2 }
+    }
 }
 
 #[test]
@@ -364,6 +400,8 @@ fn generated_projections_of_eq_12_are_the_numeric_projections_of_the_terms() {
     check_projection(&paper_4link::Model::default(), true, 111);
     check_projection(&gpme_models::paper_4link_timed::Model::default(), true, 112);
     check_projection(&gpme_models::planar_2r_line::Model::default(), true, 113);
+    check_projection(&one_constraint::Model::default(), true, 116);
+    check_projection(&moving_target::Model::default(), true, 117);
     check_projection(&puma560::Model::default(), false, 114);
     check_projection(&gpme_models::puma560_circle::Model::default(), false, 115);
 }

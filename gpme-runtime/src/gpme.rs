@@ -47,10 +47,10 @@ pub struct Split<'a> {
     pub dependent: &'a [usize],
 }
 
-/// `K_dc` of eq. (11), factorised. Eq. (12) needs it for `D`, and the position projection and
-/// the initial conditions need it for Newton on `Phi(q) = 0` over the dependent coordinates: one
-/// builder, so that both always agree on which columns of `A` are `K_dc` and in what order (row
-/// `l` of a solve belongs to `split.dependent()[l]`), over the same [`FixedSplit`] as eq. (12)
+/// `K_dc` of eq. (11), factorised. The position projection and the initial conditions need it
+/// for Newton on `Phi(q) = 0` over the dependent coordinates; it takes the columns of `A` that
+/// [`project`] and the generated projection take as `K_dc`, in the same order (row `l` of a
+/// solve belongs to `split.dependent()[l]`), over the same [`FixedSplit`] as eq. (12)
 /// ([`crate::Model::split`]). Fails when the chosen dependent coordinates cannot be solved for
 /// at this configuration.
 pub fn factor_kdc<const N: usize, const M: usize>(
@@ -93,18 +93,19 @@ pub fn velocity_map<const N: usize, const M: usize>(
     Ok(d)
 }
 
-/// Eq. (12) projected onto a split numerically from the terms (a generated model with one to
-/// three constraints computes the same with its terms, [`crate::Model::projected_terms`]). Fails
-/// when `K_dc` is singular.
+/// Eq. (12) projected onto a split numerically from the terms, into `p` (a generated model with
+/// one to three constraints computes the same with its terms, [`crate::Model::projected_terms`]).
+/// Writes every entry a solve reads; fails when `K_dc` is singular.
 #[inline(always)]
 pub fn project<const N: usize, const M: usize>(
     terms: &Terms<N, M>,
     split: &FixedSplit<N, M>,
-) -> Result<Projected<N, M>, GpmeError> {
+    p: &mut Projected<N, M>,
+) -> Result<(), GpmeError> {
     let n = N.saturating_sub(M);
     let FixedSplit { independent, dependent } = *split;
     let lu = kdc_of(&terms.a, &dependent).map_err(|_| GpmeError::SingularKdc)?;
-    let mut p = Projected::<N, M> { kdc_det: lu.determinant(), ..Default::default() };
+    p.kdc_det = lu.determinant();
     for m in 0..M {
         let mut col = [0.0; M];
         col[m] = 1.0;
@@ -152,7 +153,7 @@ pub fn project<const N: usize, const M: usize>(
             p.mass_dependent[r][j] = v;
         }
     }
-    Ok(p)
+    Ok(())
 }
 
 /// Eq. (12) factorised at one state: the projected mass matrix by Cholesky over a
@@ -181,29 +182,30 @@ pub enum GpmeError {
 
 impl<'a, const N: usize, const M: usize> Gpme<'a, N, M> {
     /// Factorises a projection of eq. (12) over `split` at a state whose constraint rows are
-    /// `a`. `K_dc` counts as singular where `|det K_dc|` is at most [`PIVOT_TOLERANCE`] times
-    /// its largest entry to the power `M` (for a projection from [`project`], whose
-    /// LU has already passed the same tolerance pivot by pivot, that rarely differs).
-    /// Inlined, so that a split known at compile time ([`crate::Model::split`] of a generated
-    /// model) indexes with constants.
+    /// `a`. `K_dc` counts as singular where its condition number `|K_dc| |K_dc^-1|` (infinity
+    /// norms) exceeds `1 / PIVOT_TOLERANCE`, which refuses what the LU of [`project`] refuses
+    /// (a pivot at most [`PIVOT_TOLERANCE`] times the largest entry) to within a factor of
+    /// the size; NaN and infinite inverses are refused too. Inlined, so that a split known at
+    /// compile time ([`crate::Model::split`] of a generated model) indexes with constants.
     #[inline(always)]
     pub fn factor(
         projected: &'a Projected<N, M>,
         a: &[[f64; N]; M],
         split: &FixedSplit<N, M>,
     ) -> Result<Gpme<'a, N, M>, GpmeError> {
-        let mut scale = 0.0f64;
-        for row in a {
-            for &k in &split.dependent {
-                scale = scale.max(row[k].abs());
+        let (mut norm, mut inv_norm) = (0.0f64, 0.0f64);
+        for k in 0..M {
+            let (mut row, mut inv_row) = (0.0, 0.0);
+            for l in 0..M {
+                row += a[k][split.dependent[l]].abs();
+                inv_row += projected.kdc_inv[k][l].abs();
             }
+            norm = norm.max(row);
+            // `f64::max` would drop a NaN: a NaN row stays NaN here and is refused below.
+            inv_norm = if inv_row > inv_norm || inv_row.is_nan() { inv_row } else { inv_norm };
         }
-        let mut tolerance = 1.0;
-        for _ in 0..M {
-            tolerance *= scale;
-        }
-        let det = projected.kdc_det.abs();
-        if det.is_nan() || det <= PIVOT_TOLERANCE * tolerance {
+        let condition = norm * inv_norm;
+        if condition.is_nan() || condition * PIVOT_TOLERANCE > 1.0 {
             return Err(GpmeError::SingularKdc);
         }
         let n = N.saturating_sub(M);
@@ -351,7 +353,8 @@ mod tests {
     fn the_reduced_system_solves_eq_12_and_a_split_of_the_wrong_size_is_refused_by_eq_11() {
         let terms = Terms::<2, 1> { mass: [[1.0, 0.0], [0.0, 1.0]], a: [[1.0, -1.0]], ..Default::default() };
         let split = fixed_split::<2, 1>(&[0], &[1]).unwrap();
-        let projected = project(&terms, &split).unwrap();
+        let mut projected = Projected::default();
+        project(&terms, &split, &mut projected).unwrap();
         let g = Gpme::factor(&projected, &terms.a, &split).unwrap();
         let qdd = g.solve(&[3.0, 1.0], &[0.5]);
         assert!((qdd[0] - qdd[1] + 0.5).abs() < 1e-15, "{qdd:?}");
@@ -362,22 +365,33 @@ mod tests {
         assert!(refused(&[0, 1], &[]) && refused(&[0], &[2]) && refused(&[0], &[0]));
     }
 
-    /// A `K_dc` that is zero is refused by the numeric projection's LU, and a projection that
-    /// says its determinant is zero (or tiny against `K_dc`'s entries, or NaN) by the
-    /// factorisation.
+    /// A `K_dc` that is zero is refused by the numeric projection's LU, and a projection whose
+    /// `K_dc^-1` makes `K_dc`'s condition number exceed `1 / PIVOT_TOLERANCE` (or is NaN) by the
+    /// factorisation; badly scaled but well conditioned, it is not.
     #[test]
     fn a_singular_kdc_is_refused_by_the_projection_and_by_the_factorisation() {
         let split = fixed_split::<2, 1>(&[0], &[1]).unwrap();
         let flat = Terms::<2, 1> { mass: [[1.0, 0.0], [0.0, 1.0]], a: [[1.0, 0.0]], ..Default::default() };
-        assert_eq!(project(&flat, &split).err(), Some(GpmeError::SingularKdc));
-        let terms = Terms::<2, 1> { a: [[1.0, -1.0]], ..flat };
-        let good = project(&terms, &split).unwrap();
-        assert_eq!(good.kdc_det, -1.0);
-        assert!(Gpme::factor(&good, &terms.a, &split).is_ok());
-        for det in [0.0, 1e-13, f64::NAN] {
-            let bad = Projected { kdc_det: det, ..good };
-            assert_eq!(Gpme::factor(&bad, &terms.a, &split).err(), Some(GpmeError::SingularKdc), "{det}");
+        let mut p = Projected::default();
+        assert_eq!(project(&flat, &split, &mut p).err(), Some(GpmeError::SingularKdc));
+        let terms = Terms::<2, 1> { a: [[1.0, -1e-9]], ..flat };
+        project(&terms, &split, &mut p).unwrap();
+        assert!((p.kdc_det + 1e-9).abs() < 1e-24 && (p.kdc_inv[0][0] + 1e9).abs() < 1e-3, "{p:?}");
+        assert!(Gpme::factor(&p, &terms.a, &split).is_ok(), "1 by 1: a small entry is no singularity");
+        for inverse in [-1e22, f64::NAN, f64::INFINITY] {
+            let bad = Projected { kdc_inv: [[inverse]], ..p };
+            assert_eq!(Gpme::factor(&bad, &terms.a, &split).err(), Some(GpmeError::SingularKdc), "{inverse}");
         }
+        let split = fixed_split::<3, 2>(&[0], &[1, 2]).unwrap();
+        let mass = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        let scaled = Terms::<3, 2> { mass, a: [[0.0, 1e-7, 0.0], [0.0, 0.0, 1e-7]], ..Default::default() };
+        let mut p = Projected::default();
+        project(&scaled, &split, &mut p).unwrap();
+        assert!(Gpme::factor(&p, &scaled.a, &split).is_ok(), "diag(1e-7, 1e-7) is well conditioned");
+        // The LU's last pivot, 2e-12, passes its test; the condition number, about 2e12, does not.
+        let near = Terms::<3, 2> { a: [[0.0, 1.0, 1.0], [0.0, 1.0, 1.0 + 2e-12]], ..scaled };
+        project(&near, &split, &mut p).unwrap();
+        assert_eq!(Gpme::factor(&p, &near.a, &split).err(), Some(GpmeError::SingularKdc));
     }
 
     /// `K_dc` is the dependent columns of `A`, in the split's order.

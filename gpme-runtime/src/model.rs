@@ -319,11 +319,12 @@ pub trait Model<const N: usize, const M: usize>: Sync {
         self.constraint_jacobian(q, t, a, phi_t);
         (self.kinetic_energy(q, qd), self.potential_energy(q))
     }
-    /// [`Model::terms`] and eq. (12) projected onto the declared split ([`Projected`]), what a
-    /// stage solves with. `false` when the model does not compute the projection (the default):
-    /// the caller then projects the terms itself ([`crate::gpme::project`]). Generated models with
-    /// one to three constraints compute it in the same pass as the terms, `K_dc^-1` by its
-    /// adjugate.
+    /// [`Model::terms`] and eq. (12) projected onto [`Model::split`] ([`Projected`]), what a
+    /// stage solves with: what [`crate::gpme::project`] makes of [`Model::terms`] (so a model
+    /// that overrides either must override this too). `false` when the model does not compute
+    /// the projection (the default): the caller then projects the terms itself. Generated models
+    /// with one to three constraints (and a `K_dc` that is not zero whatever `q`) compute it in
+    /// the same pass as the terms, `K_dc^-1` by its adjugate.
     fn projected_terms(
         &self,
         q: &[f64; N],

@@ -22,8 +22,9 @@ pub const FRICTION_TREND_WINDOW: usize = 10;
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum SimError<const N: usize> {
-    /// An LU factorisation met a pivot below [`crate::linalg::PIVOT_TOLERANCE`] of its matrix's
-    /// largest entry: `K_dc`, the assembled eq. (12), or the multipliers' `A A'`.
+    /// A factorisation met a pivot below [`crate::linalg::PIVOT_TOLERANCE`] of its matrix's
+    /// largest entry (`K_dc`, the projected eq. (12), or the multipliers' `A A'`), or `K_dc`'s
+    /// condition number exceeds its inverse ([`crate::gpme::Gpme::factor`]).
     Singular { t: f64, stage_t: f64, reason: GpmeError, last: State<N> },
     /// A derivative or the new state is not finite.
     NonFinite { t: f64, stage_t: f64, last: State<N> },

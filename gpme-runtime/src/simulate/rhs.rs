@@ -129,7 +129,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         }
         let singular = |reason| SimError::Singular { t: s.t, stage_t: s.t, reason, last: *s };
         if let (Some(split), false) = (&split, have_projection) {
-            *projected = gpme::project(terms, split).map_err(singular)?;
+            gpme::project(terms, split, projected).map_err(singular)?;
         }
         let gpme_sys = match &split {
             Some(split) => Some(Gpme::factor(projected, &terms.a, split).map_err(singular)?),

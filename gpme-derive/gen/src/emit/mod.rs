@@ -90,7 +90,8 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
         ops_items.push(quote! {
             (#fname, ::gpme::runtime::OpCounts { adds: #adds, muls: #muls, divs: #divs, calls: #calls })
         });
-        // Unions of functions printed above: counted, not printed again.
+        // Unions of functions printed above, counted and not printed again; the projection's
+        // formulas (`dynamics/projection.rs`) are not printed, only counted.
         let printed = !matches!(
             fname,
             "terms_and_joint_force_map" | "sample_terms" | "projected_terms" | "projected_terms_and_joint_force_map"
