@@ -182,10 +182,11 @@ pub enum GpmeError {
 
 impl<'a, const N: usize, const M: usize> Gpme<'a, N, M> {
     /// Factorises a projection of eq. (12) over `split` at a state whose constraint rows are
-    /// `a`. `K_dc` counts as singular where its condition number `|K_dc| |K_dc^-1|` (infinity
-    /// norms) exceeds `1 / PIVOT_TOLERANCE`, which refuses what the LU of [`project`] refuses
-    /// (a pivot at most [`PIVOT_TOLERANCE`] times the largest entry) to within a factor of
-    /// the size; NaN and infinite inverses are refused too. Inlined, so that a split known at
+    /// `a`. `K_dc` counts as singular where its condition number, estimated from above within a
+    /// factor `M^2` (the infinity norms by the sums of all entries' magnitudes), exceeds
+    /// `1 / PIVOT_TOLERANCE`, which refuses about what the LU of [`project`] refuses (a pivot at
+    /// most [`PIVOT_TOLERANCE`] times the largest entry); NaN and infinite inverses are refused
+    /// too. Inlined, so that a split known at
     /// compile time ([`crate::Model::split`] of a generated model) indexes with constants.
     #[inline(always)]
     pub fn factor(
@@ -193,16 +194,14 @@ impl<'a, const N: usize, const M: usize> Gpme<'a, N, M> {
         a: &[[f64; N]; M],
         split: &FixedSplit<N, M>,
     ) -> Result<Gpme<'a, N, M>, GpmeError> {
+        // The sums of the entries' magnitudes bound the infinity norms from above by at most a
+        // factor `M` each, and carry a NaN through.
         let (mut norm, mut inv_norm) = (0.0f64, 0.0f64);
         for k in 0..M {
-            let (mut row, mut inv_row) = (0.0, 0.0);
             for l in 0..M {
-                row += a[k][split.dependent[l]].abs();
-                inv_row += projected.kdc_inv[k][l].abs();
+                norm += a[k][split.dependent[l]].abs();
+                inv_norm += projected.kdc_inv[k][l].abs();
             }
-            norm = norm.max(row);
-            // `f64::max` would drop a NaN: a NaN row stays NaN here and is refused below.
-            inv_norm = if inv_row > inv_norm || inv_row.is_nan() { inv_row } else { inv_norm };
         }
         let condition = norm * inv_norm;
         if condition.is_nan() || condition * PIVOT_TOLERANCE > 1.0 {
