@@ -299,6 +299,11 @@ fn sample_terms_in_one_pass_give_what_the_functions_give_apart() {
     check_sample_terms(&panda::Model::default(), 104);
 }
 
+fn nan_terms<const N: usize, const M: usize>() -> Terms<N, M> {
+    let nan = f64::NAN;
+    Terms { mass: [[nan; N]; N], coriolis: [nan; N], gravity: [nan; N], a: [[nan; N]; M], b: [nan; M] }
+}
+
 /// The projection of eq. (12) a generated model computes with its terms (`K_dc^-1` by its
 /// adjugate) is the runtime's numeric projection of those terms (by LU), field by field; the
 /// one-pass versions give what `terms` and `terms_and_joint_force_map` give; and whichever
@@ -315,23 +320,28 @@ fn check_projection<const N: usize, const M: usize>(model: &impl Model<N, M>, pr
         let q: [f64; N] = arr(&rng.vec(N, -3.0, 3.0));
         let qd: [f64; N] = arr(&rng.vec(N, -2.0, 2.0));
         let t = rng.vec(1, 0.0, 1.0)[0];
-        let mut terms = Terms::<N, M>::default();
+        // The terms start as NaN: a stage keeps them in its workspace from one state to the
+        // next, so every entry must be written by every call.
+        let mut terms = nan_terms::<N, M>();
         model.terms(&q, &qd, t, &mut terms);
-        let (mut one, mut generated) = (Terms::<N, M>::default(), Projected::<N, M>::default());
-        assert_eq!(model.projected_terms(&q, &qd, t, &mut one, &mut generated), projects);
-        let (mut two, mut with_map) = (Terms::<N, M>::default(), Projected::<N, M>::default());
-        let (mut f0, mut f1) = ([[0.0; 3]; N], [[[0.0; N]; 3]; N]);
-        let claimed = model.projected_terms_and_joint_force_map(&q, &qd, t, &mut two, &mut with_map, &mut f0, &mut f1);
-        assert_eq!(claimed, projects);
         let flat_terms = |t: &Terms<N, M>| -> Vec<f64> {
             let rows = t.mass.iter().flatten().chain(t.a.iter().flatten());
             rows.chain(&t.coriolis).chain(&t.gravity).chain(&t.b).copied().collect()
         };
+        assert!(flat_terms(&terms).iter().all(|x| x.is_finite()), "terms left an entry unwritten");
+        let (mut one, mut generated) = (nan_terms::<N, M>(), Projected::<N, M>::default());
+        assert_eq!(model.projected_terms(&q, &qd, t, &mut one, &mut generated), projects);
+        let (mut two, mut with_map) = (nan_terms::<N, M>(), Projected::<N, M>::default());
+        let (mut f0, mut f1) = ([[f64::NAN; 3]; N], [[[f64::NAN; N]; 3]; N]);
+        let claimed = model.projected_terms_and_joint_force_map(&q, &qd, t, &mut two, &mut with_map, &mut f0, &mut f1);
+        assert_eq!(claimed, projects);
         if projects {
             assert!(rel_diff(&flat_terms(&one), &flat_terms(&terms)) < 1e-13, "terms with the projection");
             assert!(rel_diff(&flat_terms(&two), &flat_terms(&terms)) < 1e-13, "terms with projection and map");
-            let (mut g0, mut g1) = ([[0.0; 3]; N], [[[0.0; N]; 3]; N]);
-            model.terms_and_joint_force_map(&q, &qd, t, &mut Terms::default(), &mut g0, &mut g1);
+            let (mut g0, mut g1) = ([[f64::NAN; 3]; N], [[[f64::NAN; N]; 3]; N]);
+            let mut three = nan_terms::<N, M>();
+            model.terms_and_joint_force_map(&q, &qd, t, &mut three, &mut g0, &mut g1);
+            assert!(rel_diff(&flat_terms(&three), &flat_terms(&terms)) < 1e-13, "terms with the map");
             let map = |f0: &[[f64; 3]; N], f1: &[[[f64; N]; 3]; N]| -> Vec<f64> {
                 f0.iter().flatten().chain(f1.iter().flatten().flatten()).copied().collect()
             };

@@ -36,6 +36,7 @@ pub enum Profile {
 }
 
 impl Profile {
+    #[inline]
     pub fn value(&self, t: f64) -> f64 {
         match *self {
             Profile::Constant(v) => v,
@@ -76,7 +77,9 @@ pub enum Drive {
 }
 
 impl Drive {
-    /// The generalised force at `(t, q, qd)` of the driven coordinate.
+    /// The generalised force at `(t, q, qd)` of the driven coordinate. Inlined: a stage calls
+    /// it for every joint, and a constant drive is then one load.
+    #[inline]
     pub fn force(&self, t: f64, q: f64, qd: f64) -> f64 {
         match *self {
             Drive::None => 0.0,

@@ -234,9 +234,11 @@ pub struct UnknownParam;
 
 /// The dynamics of a serial chain with `N` coordinates and `M` programmed constraints.
 ///
-/// All methods write into caller-owned fixed-size arrays and never allocate. A model is plain
-/// data read through `&self`, so it is `Sync`: a study runs its friction cases on threads that
-/// share it.
+/// All methods write into caller-owned fixed-size arrays and never allocate. They write every
+/// entry (zeros too; of a [`Projected`], every entry a solve reads): a run keeps the terms, the
+/// projection and the joint-force map in its workspace from one stage to the next rather than
+/// clearing them. A model is plain data read through `&self`, so it is `Sync`: a study runs its
+/// friction cases on threads that share it.
 pub trait Model<const N: usize, const M: usize>: Sync {
     fn info(&self) -> &'static ModelInfo;
     /// Sets a parameter by name.

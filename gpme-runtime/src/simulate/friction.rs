@@ -13,6 +13,7 @@ use crate::state::State;
 
 /// The joint forces as an affine map of `qdd` at one state ([`crate::Model::joint_force_map`]):
 /// `force_j = f0[j] + f1[j] qdd`.
+#[derive(Clone, Copy, Debug)]
 pub(super) struct ForceMap<const N: usize> {
     pub f0: [[f64; 3]; N],
     pub f1: [[[f64; N]; 3]; N],

@@ -9,13 +9,13 @@
 //! calls, which is why this is a method of the workspace [`Simulation`] rather than a free
 //! function.
 
-use super::friction::{self, ForceMap};
+use super::friction;
 use super::stabilize::baumgarte_bias;
 use super::{finite, Form, Problem, SimError, Simulation, Stabilization};
 use crate::drive::Forces;
 use crate::gpme::{self, Gpme, GpmeError};
 use crate::state::{RightHandSide, Stage, State};
-use crate::{Model, Terms};
+use crate::Model;
 
 /// A right-hand side but for the terms, which the caller holds.
 struct Solved<const N: usize, const M: usize> {
@@ -36,10 +36,9 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         p: &Problem<Mo, E, N>,
         s: &State<N>,
     ) -> Result<RightHandSide<N, M>, SimError<N>> {
-        let mut terms = Terms::<N, M>::default();
-        let r = self.solve(p, s, &mut terms)?;
+        let r = self.solve(p, s)?;
         Ok(RightHandSide {
-            terms,
+            terms: self.terms,
             qdd: r.qdd,
             zdot: r.zdot,
             friction: r.friction,
@@ -57,8 +56,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         p: &Problem<Mo, E, N>,
         s: &State<N>,
     ) -> Result<Stage<N>, SimError<N>> {
-        let mut terms = Terms::<N, M>::default();
-        let r = self.solve(p, s, &mut terms)?;
+        let r = self.solve(p, s)?;
         Ok(Stage { qdd: r.qdd, zdot: r.zdot, normal_force: r.normal_force })
     }
 
@@ -69,7 +67,6 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         &mut self,
         p: &Problem<Mo, E, N>,
         s: &State<N>,
-        terms: &mut Terms<N, M>,
     ) -> Result<Solved<N, M>, SimError<N>> {
         let model = p.model;
         let projected_form = self.settings.form == Form::Projected;
@@ -84,10 +81,9 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         };
         // One pass gives the terms, the projection of eq. (12) where the model computes it, and
         // (the friction loop needs it at this state too) the joint-force map.
-        let projected = &mut self.projected;
+        let (terms, projected, map) = (&mut self.terms, &mut self.projected, &mut self.map);
         let (lugre_and_map, have_projection) = match &p.friction {
             Some(lugre) => {
-                let mut map = ForceMap { f0: [[0.0; 3]; N], f1: [[[0.0; N]; 3]; N] };
                 let have = projected_form
                     && model.projected_terms_and_joint_force_map(
                         &s.q,
@@ -101,7 +97,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
                 if !have {
                     model.terms_and_joint_force_map(&s.q, &s.qd, s.t, terms, &mut map.f0, &mut map.f1);
                 }
-                (Some((lugre, map)), have)
+                (Some((lugre, &*map)), have)
             }
             None => {
                 let have = projected_form && model.projected_terms(&s.q, &s.qd, s.t, terms, projected);

@@ -2,12 +2,13 @@
 //! every step. A fixed step because the paper's study uses one (`h = 1e-4 s`) and because the
 //! recorded samples then line up in time across cases.
 
+use super::friction::ForceMap;
 use super::stabilize::project;
 use super::{finite, Problem, Settings, SimError, Stabilization};
 use crate::drive::Forces;
 use crate::record::{Recorder, Sample};
 use crate::state::{RightHandSide, Stage, State};
-use crate::{Model, Projected};
+use crate::{Model, Projected, Terms};
 
 /// Workspace of a run: the warm start of the friction loop and the run's statistics. It owns
 /// neither the problem nor the state (both are passed in), so one workspace serves a controller
@@ -26,9 +27,11 @@ pub struct Simulation<const N: usize, const M: usize> {
     pub stages: usize,
     pub friction_iterations: usize,
     pub steps: usize,
-    /// Scratch for a stage's projection of eq. (12), kept so that a stage does not clear it:
-    /// every entry a solve reads is written first.
+    /// Scratch for a stage's terms, projection of eq. (12) and joint-force map, kept so that a
+    /// stage does not clear them: every entry a solve reads is written first.
+    pub(super) terms: Terms<N, M>,
     pub(super) projected: Projected<N, M>,
+    pub(super) map: ForceMap<N>,
 }
 
 impl<const N: usize, const M: usize> Simulation<N, M> {
@@ -41,7 +44,9 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             stages: 0,
             friction_iterations: 0,
             steps: 0,
+            terms: Terms::default(),
             projected: Projected::default(),
+            map: ForceMap { f0: [[0.0; 3]; N], f1: [[[0.0; N]; 3]; N] },
         }
     }
 
