@@ -5,9 +5,9 @@
 //! joint-force map); a model that does not project gives its terms and [`gpme::project`] projects
 //! them. The projection is factorised once (or the multiplier form is used, see [`Form`]); the
 //! friction loop then re-solves only for new forces.
-//! The warm start of that loop (and scratch for the projection) is all that is kept between
-//! calls, which is why this is a method of the workspace [`Simulation`] rather than a free
-//! function.
+//! The warm start of that loop and scratch (the terms, the projection and the force map, which
+//! every call writes in full) are all that is kept between calls, which is why this is a method
+//! of the workspace [`Simulation`] rather than a free function.
 
 use super::friction;
 use super::stabilize::baumgarte_bias;
@@ -17,7 +17,7 @@ use crate::gpme::{self, Gpme, GpmeError};
 use crate::state::{RightHandSide, Stage, State};
 use crate::Model;
 
-/// A right-hand side but for the terms, which the caller holds.
+/// A right-hand side but for the terms, which the workspace holds.
 struct Solved<const N: usize, const M: usize> {
     qdd: [f64; N],
     zdot: [f64; N],
