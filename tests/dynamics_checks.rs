@@ -362,9 +362,8 @@ fn check_projection<const N: usize, const M: usize>(model: &impl Model<N, M>, pr
         }
         checked += 1;
         // The entries a solve reads, one field at a time.
-        let fields = |p: &Projected<N, M>| -> [Vec<f64>; 5] {
+        let fields = |p: &Projected<N, M>| -> [Vec<f64>; 4] {
             [
-                vec![p.kdc_det],
                 p.kdc_inv.iter().flatten().copied().collect(),
                 p.d.iter().flat_map(|row| row[..n].to_vec()).collect(),
                 (0..n).flat_map(|r| p.mass[r][..=r].to_vec()).collect(),
@@ -373,7 +372,7 @@ fn check_projection<const N: usize, const M: usize>(model: &impl Model<N, M>, pr
         };
         let used = if projects { generated } else { numeric };
         if projects {
-            let names = ["det K_dc", "K_dc^-1", "D", "T'MT", "T'M_dc"];
+            let names = ["K_dc^-1", "D", "T'MT", "T'M_dc"];
             for (k, ((g, w), x)) in fields(&generated).iter().zip(&fields(&with_map)).zip(&fields(&numeric)).enumerate()
             {
                 if g.is_empty() {

@@ -105,7 +105,6 @@ pub fn project<const N: usize, const M: usize>(
     let n = N.saturating_sub(M);
     let FixedSplit { independent, dependent } = *split;
     let lu = kdc_of(&terms.a, &dependent).map_err(|_| GpmeError::SingularKdc)?;
-    p.kdc_det = lu.determinant();
     for m in 0..M {
         let mut col = [0.0; M];
         col[m] = 1.0;
@@ -186,8 +185,8 @@ impl<'a, const N: usize, const M: usize> Gpme<'a, N, M> {
     /// factor `M^2` (the infinity norms by the sums of all entries' magnitudes), exceeds
     /// `1 / PIVOT_TOLERANCE`, which refuses about what the LU of [`project`] refuses (a pivot at
     /// most [`PIVOT_TOLERANCE`] times the largest entry); NaN and infinite inverses are refused
-    /// too. Inlined, so that a split known at
-    /// compile time ([`crate::Model::split`] of a generated model) indexes with constants.
+    /// too. Inlined, so that a split known at compile time ([`crate::Model::split`] of a
+    /// generated model) indexes with constants.
     #[inline(always)]
     pub fn factor(
         projected: &'a Projected<N, M>,
@@ -375,7 +374,7 @@ mod tests {
         assert_eq!(project(&flat, &split, &mut p).err(), Some(GpmeError::SingularKdc));
         let terms = Terms::<2, 1> { a: [[1.0, -1e-9]], ..flat };
         project(&terms, &split, &mut p).unwrap();
-        assert!((p.kdc_det + 1e-9).abs() < 1e-24 && (p.kdc_inv[0][0] + 1e9).abs() < 1e-3, "{p:?}");
+        assert!((p.kdc_inv[0][0] + 1e9).abs() < 1e-3, "{p:?}");
         assert!(Gpme::factor(&p, &terms.a, &split).is_ok(), "1 by 1: a small entry is no singularity");
         for inverse in [-1e22, f64::NAN, f64::INFINITY] {
             let bad = Projected { kdc_inv: [[inverse]], ..p };

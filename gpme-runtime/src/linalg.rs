@@ -99,29 +99,6 @@ impl<const N: usize> Lu<N> {
     pub fn solve(&self, b: &mut [f64; N]) {
         self.solve_partial(b, N)
     }
-
-    /// `det A`: the product of the pivots, negated for an odd permutation.
-    pub fn determinant(&self) -> f64 {
-        let mut det = 1.0;
-        for k in 0..N {
-            det *= self.lu[k][k];
-        }
-        // The permutation's parity from its cycles: a cycle of length L is L - 1 swaps.
-        let mut seen = [false; N];
-        for start in 0..N {
-            let mut k = start;
-            let mut length = 0;
-            while !seen[k] {
-                seen[k] = true;
-                k = self.perm[k];
-                length += 1;
-            }
-            if length > 0 && length % 2 == 0 {
-                det = -det;
-            }
-        }
-        det
-    }
 }
 
 /// `A = L L'` of the leading `n`-by-`n` block of a symmetric positive definite matrix (the
@@ -209,9 +186,6 @@ mod tests {
             assert!((r - [5.0, 3.0, 5.0][i]).abs() < 1e-14);
         }
         assert!(Lu::new(&[[1.0, 2.0], [2.0, 4.0]]).is_err());
-        assert!((lu.determinant() + 5.0).abs() < 1e-14, "{}", lu.determinant());
-        let swapped = Lu::new(&[[0.0, 1.0], [1.0, 0.0]]).unwrap();
-        assert_eq!(swapped.determinant(), -1.0);
         let lu = Lu::new_partial(&[[2.0, 9.0], [9.0, 9.0]], 1).unwrap();
         let mut b = [4.0, 7.0];
         lu.solve_partial(&mut b, 1);

@@ -198,8 +198,6 @@ impl<const N: usize, const M: usize> Default for Terms<N, M> {
 /// those are not read.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Projected<const N: usize, const M: usize> {
-    /// `det K_dc`; eq. (11) holds only where it is not zero (one for `M = 0`).
-    pub kdc_det: f64,
     /// `K_dc^-1`, which turns the constraint bias (with whatever a stabilisation adds to it)
     /// into the dependent accelerations `c = -K_dc^-1 b`.
     pub kdc_inv: [[f64; M]; M],
@@ -214,13 +212,7 @@ pub struct Projected<const N: usize, const M: usize> {
 
 impl<const N: usize, const M: usize> Default for Projected<N, M> {
     fn default() -> Self {
-        Projected {
-            kdc_det: 1.0,
-            kdc_inv: [[0.0; M]; M],
-            d: [[0.0; N]; M],
-            mass: [[0.0; N]; N],
-            mass_dependent: [[0.0; M]; N],
-        }
+        Projected { kdc_inv: [[0.0; M]; M], d: [[0.0; N]; M], mass: [[0.0; N]; N], mass_dependent: [[0.0; M]; N] }
     }
 }
 

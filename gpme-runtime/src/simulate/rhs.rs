@@ -69,14 +69,10 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         s: &State<N>,
     ) -> Result<Solved<N, M>, SimError<N>> {
         let model = p.model;
+        let singular = |reason| SimError::Singular { t: s.t, stage_t: s.t, reason, last: *s };
         let projected_form = self.settings.form == Form::Projected;
         let split = match projected_form {
-            true => Some(model.split().ok_or(SimError::Singular {
-                t: s.t,
-                stage_t: s.t,
-                reason: GpmeError::Split,
-                last: *s,
-            })?),
+            true => Some(model.split().ok_or_else(|| singular(GpmeError::Split))?),
             false => None,
         };
         // One pass gives the terms, the projection of eq. (12) where the model computes it, and
@@ -123,7 +119,6 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
                 (mu[j], zdot[j]) = fr[j].coefficient(s.qd[j], s.z[j]);
             }
         }
-        let singular = |reason| SimError::Singular { t: s.t, stage_t: s.t, reason, last: *s };
         if let (Some(split), false) = (&split, have_projection) {
             gpme::project(terms, split, projected).map_err(singular)?;
         }

@@ -19,7 +19,6 @@ pub const MAX_CONSTRAINTS: usize = 3;
 /// order, `l` over the dependent ones.
 #[derive(Debug)]
 pub struct ProjectionExpr {
-    pub kdc_det: Id,
     /// `kdc_inv[l][j]`.
     pub kdc_inv: Vec<Vec<Id>>,
     /// `d[l][r] = d qd_l / d qd_r`.
@@ -57,11 +56,7 @@ pub fn projection(
             (0..m)
                 .map(|j| {
                     let minor = determinant(a, &without(&kdc, j, l));
-                    if (l + j) % 2 == 0 {
-                        minor
-                    } else {
-                        a.neg(minor)
-                    }
+                    signed(a, minor, l + j)
                 })
                 .collect()
         })
@@ -109,7 +104,7 @@ pub fn projection(
         (0..independent.len()).map(|r| (0..=r).map(|c| t_m(a, r, &|row| mt[row][c])).collect()).collect();
     let mass_dependent: Vec<Vec<Id>> =
         (0..independent.len()).map(|r| (0..m).map(|j| t_m(a, r, &|row| mass[row][dependent[j]])).collect()).collect();
-    Some(ProjectionExpr { kdc_det, kdc_inv, d, mass: reduced, mass_dependent })
+    Some(ProjectionExpr { kdc_inv, d, mass: reduced, mass_dependent })
 }
 
 /// `k` without row `row` and column `col`.
@@ -131,14 +126,19 @@ fn determinant(a: &mut Arena, k: &[Vec<Id>]) -> Id {
                 .map(|j| {
                     let minor = determinant(a, &without(k, 0, j));
                     let term = a.mul2(k[0][j], minor);
-                    if j % 2 == 0 {
-                        term
-                    } else {
-                        a.neg(term)
-                    }
+                    signed(a, term, j)
                 })
                 .collect();
             a.add(&terms)
         }
+    }
+}
+
+/// `(-1)^k x`, the cofactor's sign.
+fn signed(a: &mut Arena, x: Id, k: usize) -> Id {
+    if k.is_multiple_of(2) {
+        x
+    } else {
+        a.neg(x)
     }
 }

@@ -4,7 +4,7 @@ use crate::dynamics::{Equations, ProjectionExpr};
 use crate::expr::Id;
 use crate::model::Model;
 use proc_macro2::TokenStream;
-use quote::quote;
+use quote::{format_ident, quote};
 
 /// One generated function: its outputs (Rust place, printed name, node).
 pub(super) struct Function {
@@ -129,25 +129,19 @@ pub(super) fn functions(eq: &Equations, model: &Model) -> Vec<Function> {
 
 /// The fields of the runtime's `Projected`, written through `projected`.
 fn projection(pr: &ProjectionExpr) -> Vec<(TokenStream, String, Id)> {
-    let mut out = vec![(quote! { projected.kdc_det }, "det_Kdc".to_string(), pr.kdc_det)];
-    for (l, row) in pr.kdc_inv.iter().enumerate() {
-        for (j, &id) in row.iter().enumerate() {
-            out.push((quote! { projected.kdc_inv[#l][#j] }, format!("Kdc_inv[{l}][{j}]"), id));
-        }
-    }
-    for (l, row) in pr.d.iter().enumerate() {
-        for (r, &id) in row.iter().enumerate() {
-            out.push((quote! { projected.d[#l][#r] }, format!("D[{l}][{r}]"), id));
-        }
-    }
-    for (r, row) in pr.mass.iter().enumerate() {
-        for (c, &id) in row.iter().enumerate() {
-            out.push((quote! { projected.mass[#r][#c] }, format!("TMT[{r}][{c}]"), id));
-        }
-    }
-    for (r, row) in pr.mass_dependent.iter().enumerate() {
-        for (l, &id) in row.iter().enumerate() {
-            out.push((quote! { projected.mass_dependent[#r][#l] }, format!("TM_dc[{r}][{l}]"), id));
+    let fields = [
+        ("kdc_inv", "Kdc_inv", &pr.kdc_inv),
+        ("d", "D", &pr.d),
+        ("mass", "TMT", &pr.mass),
+        ("mass_dependent", "TM_dc", &pr.mass_dependent),
+    ];
+    let mut out = Vec::new();
+    for (field, printed, rows) in fields {
+        let field = format_ident!("{field}");
+        for (i, row) in rows.iter().enumerate() {
+            for (j, &id) in row.iter().enumerate() {
+                out.push((quote! { projected.#field[#i][#j] }, format!("{printed}[{i}][{j}]"), id));
+            }
         }
     }
     out
