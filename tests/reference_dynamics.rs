@@ -1,8 +1,8 @@
 //! The reference dynamics: eq. (12) with drives and LuGre friction, integrated by RK4.
 
 use gpme::runtime::{
-    consistent_initial_state, Drive, Form, Problem, Profile, RightHandSide, Settings, SimError, Simulation,
-    Stabilization, State, VecRecorder,
+    consistent_initial_state, Drive, Form, FrictionSolver, Problem, Profile, RightHandSide, Settings, SimError,
+    Simulation, Stabilization, State, VecRecorder,
 };
 use gpme::Model;
 use gpme_cli::study::{paper_setup, run_case};
@@ -128,7 +128,8 @@ fn within_factor(x: f64, quoted: f64, f: f64) -> bool {
 
 /// The README's reference-dynamics figures, each in a window around the quoted value:
 /// "Largest |Phi|: 4.3e-11 without friction and 1.8e-11 with it, unstabilised; 1e-12 with
-/// projection", "At most 7 friction iterations per stage", "Halving h changes q(1 s) by 1.6e-8
+/// projection", "At most 3 friction iterations per stage (2.17 on average ...), and no stage
+/// handed from Newton's method to the fixed-point loop", "Halving h changes q(1 s) by 1.6e-8
 /// without friction and 5.3e-8 with it".
 #[test]
 fn paper_study_reproduces_the_readme_figures() {
@@ -148,7 +149,10 @@ fn paper_study_reproduces_the_readme_figures() {
         assert!(s.max_phi_dot < 1e-9, "friction {friction}: max |dPhi/dt| {:e}", s.max_phi_dot);
         if friction {
             let n = case.max_friction_iterations;
-            assert!((2..=7).contains(&n), "{n} friction iterations per stage");
+            assert!((2..=3).contains(&n), "{n} friction iterations per stage");
+            let mean = case.mean_friction_iterations;
+            assert!((mean - 2.17).abs() < 0.01, "{mean} friction iterations per stage on average");
+            assert_eq!(case.friction_fallbacks, 0, "Newton's method gave up in some stages");
         } else {
             assert_eq!(case.max_friction_iterations, 0);
         }
@@ -278,23 +282,62 @@ fn step_target_with_friction_ends_in_a_friction_error_not_nan() {
     assert!((t0 - 1e4 * std::f64::consts::FRAC_PI_2).abs() < 1e-9, "{t0}");
 }
 
-/// A cap the paper's run needs more than (it takes up to 7 iterations) stops a loop that is still
-/// converging: the error says the change did not grow, and the message says so.
+/// A cap the paper's run needs more than (the fixed-point loop takes up to 7 iterations, Newton's
+/// method 3) stops a loop that is still converging: the error says the change did not grow, and
+/// the message says so. Newton gives up at the cap too, and the fixed-point loop then reports.
 #[test]
 fn a_friction_cap_reached_while_converging_is_reported_as_slow_not_divergent() {
     let model = paper_4link::Model::default();
     let setup = paper_setup().unwrap();
-    let settings = Settings { friction_max_iterations: 3, ..setup.settings };
-    let case = run_case(&model, &setup, settings, true);
-    let err = case.outcome.unwrap_err();
-    eprintln!("cap 3: {err}");
-    let SimError::FrictionNotConverged { iterations, change, grew, t, stage_t, .. } = err else {
-        panic!("unexpected error {err}");
-    };
-    assert_eq!(iterations, 3);
-    assert!(!grew && change > settings.friction_tolerance, "change {change}, grew {grew}");
-    assert!(t <= stage_t);
-    assert!(err.to_string().contains("did not grow over the last 2 iterations"), "{err}");
+    for (solver, cap) in [(FrictionSolver::FixedPoint, 3), (FrictionSolver::Newton, 2)] {
+        let settings = Settings { friction_max_iterations: cap, friction_solver: solver, ..setup.settings };
+        let case = run_case(&model, &setup, settings, true);
+        let err = case.outcome.unwrap_err();
+        eprintln!("{solver:?}, cap {cap}: {err}");
+        let SimError::FrictionNotConverged { iterations, change, grew, t, stage_t, .. } = err else {
+            panic!("unexpected error {err}");
+        };
+        assert_eq!(iterations, cap);
+        assert!(!grew && change > settings.friction_tolerance, "change {change}, grew {grew}");
+        assert!(t <= stage_t);
+        let trend = format!("did not grow over the last {} iterations", cap - 1);
+        assert!(err.to_string().contains(&trend), "{err}");
+    }
+}
+
+/// Newton's method and the fixed-point loop stop at the same tolerance on the same fixed point:
+/// at states of the paper's run, from the same (cold) start, they agree on `qdd` and the normal
+/// forces, and over the run on the end state; Newton takes fewer iterations in every stage of
+/// the run (at most 3 against at most 7) and never hands a stage to the fixed-point loop.
+#[test]
+fn newton_and_the_fixed_point_find_the_same_friction() {
+    let model = paper_4link::Model::default();
+    let setup = paper_setup().unwrap();
+    let with = Problem { model: &model, drives: setup.drives, friction: Some(setup.lugre), extra: () };
+    let settings = |friction_solver| Settings { friction_solver, ..setup.settings };
+    let newton = run_case(&model, &setup, settings(FrictionSolver::Newton), true);
+    let fixed = run_case(&model, &setup, settings(FrictionSolver::FixedPoint), true);
+    let (a, b) = (newton.outcome.unwrap(), fixed.outcome.unwrap());
+    let apart = rel_diff(&[a.q, a.qd, a.z].concat(), &[b.q, b.qd, b.z].concat());
+    eprintln!("Newton vs fixed point: end states {apart:.1e} apart");
+    assert!(apart < 1e-9, "{a:?} vs {b:?}");
+    assert_eq!((newton.max_friction_iterations, fixed.max_friction_iterations), (3, 7));
+    assert_eq!((newton.friction_fallbacks, fixed.friction_fallbacks), (0, 0));
+    let mut iterations = (0, 0);
+    for x in newton.recorder.samples.iter().step_by(250) {
+        let s = State { t: x.t, q: x.q, qd: x.qd, z: x.z };
+        let eval = |solver| Simulation::<4, 2>::new(settings(solver)).evaluate(&with, &s).unwrap();
+        let (n, f) = (eval(FrictionSolver::Newton), eval(FrictionSolver::FixedPoint));
+        assert!(rel_diff(&n.qdd, &f.qdd) < 1e-10, "t = {}: {:?} vs {:?}", x.t, n.qdd, f.qdd);
+        assert!(rel_diff(&n.normal_force, &f.normal_force) < 1e-10, "t = {}", x.t);
+        assert!(rel_diff(&n.friction, &f.friction) < 1e-10, "t = {}", x.t);
+        // At rest (t = 0) there is no friction and both stop at their second iteration.
+        assert!(n.friction_iterations <= f.friction_iterations, "t = {}", x.t);
+        iterations = (iterations.0 + n.friction_iterations, iterations.1 + f.friction_iterations);
+    }
+    eprintln!("iterations from a cold start, Newton vs fixed point: {iterations:?}");
+    // 149 against 273 when written: Newton takes under 60 % of the fixed point's iterations.
+    assert!(5 * iterations.0 < 3 * iterations.1, "{iterations:?}");
 }
 
 gpme::gpme_model! {

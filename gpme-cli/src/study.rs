@@ -39,6 +39,10 @@ pub struct Case {
     /// The final state, or why the run stopped (the recorder keeps what came before).
     pub outcome: Result<State<4>, SimError<4>>,
     pub max_friction_iterations: usize,
+    /// Stages whose friction loop Newton's method handed to the fixed-point loop.
+    pub friction_fallbacks: usize,
+    /// The friction loop's mean iterations per stage (0 without friction).
+    pub mean_friction_iterations: f64,
 }
 
 /// Runs one case of the paper's study with `settings` (start from [`paper_setup`]'s) on any
@@ -49,7 +53,9 @@ pub fn run_case<Mo: Model<4, 2>>(model: &Mo, setup: &PaperSetup, settings: Setti
     let mut sim = Simulation::<4, 2>::new(settings);
     let mut recorder = VecRecorder::default();
     let outcome = sim.run(&problem, setup.initial, &mut recorder);
-    Case { friction, recorder, outcome, max_friction_iterations: sim.max_friction_iterations }
+    let (max_friction_iterations, friction_fallbacks) = (sim.max_friction_iterations, sim.friction_fallbacks);
+    let mean_friction_iterations = sim.friction_iterations as f64 / sim.stages.max(1) as f64;
+    Case { friction, recorder, outcome, max_friction_iterations, friction_fallbacks, mean_friction_iterations }
 }
 
 /// The paper's study: both cases, with and without friction, with the data file's settings.

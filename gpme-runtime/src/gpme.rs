@@ -33,6 +33,10 @@
 //! dependent coordinate of `paper_4link`, which acts only through `D'`, dissipates exactly its
 //! power `c qd^2` (`tests/reference_dynamics.rs`).
 
+mod response;
+
+pub use response::Response;
+
 use crate::linalg::{Cholesky, Lu, Singular, PIVOT_TOLERANCE};
 use crate::model::{fixed_split, FixedSplit, Projected};
 use crate::Terms;

@@ -46,6 +46,8 @@ pub use model::{
 #[cfg(feature = "std")]
 pub use record::VecRecorder;
 pub use record::{PointMotion, Recorder, Sample, Summary};
-pub use simulate::{consistent_initial_state, Form, Problem, Settings, SimError, Simulation, Stabilization};
+pub use simulate::{
+    consistent_initial_state, Form, FrictionSolver, Problem, Settings, SimError, Simulation, Stabilization,
+};
 pub use state::{RightHandSide, Stage, State};
 pub use time_law::{NotALawParam, PathParameter, TimeLaw, TimeLawError};

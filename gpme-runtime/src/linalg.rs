@@ -153,18 +153,25 @@ impl<const N: usize> Cholesky<N> {
     /// so that the loops unroll).
     #[inline]
     pub(crate) fn solve_first(&self, b: &mut [f64; N], n: usize) {
+        self.forward_first(b, n);
+        for i in (0..n).rev() {
+            let mut s = b[i];
+            for k in i + 1..n {
+                s -= self.l[k][i] * b[k];
+            }
+            b[i] = s * self.inv_diag[i];
+        }
+    }
+
+    /// The first half of a solve, `L x = b` for the leading `n` entries, in place: `|x|^2` is
+    /// `b' A^-1 b`, which is how the friction loop's Newton iteration writes a solve's response.
+    #[inline]
+    pub(crate) fn forward_first(&self, b: &mut [f64; N], n: usize) {
         debug_assert_eq!(n, self.n);
         for i in 0..n {
             let mut s = b[i];
             for k in 0..i {
                 s -= self.l[i][k] * b[k];
-            }
-            b[i] = s * self.inv_diag[i];
-        }
-        for i in (0..n).rev() {
-            let mut s = b[i];
-            for k in i + 1..n {
-                s -= self.l[k][i] * b[k];
             }
             b[i] = s * self.inv_diag[i];
         }

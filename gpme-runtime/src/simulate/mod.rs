@@ -7,9 +7,9 @@
 //!
 //! | file | what |
 //! |---|---|
-//! | `problem.rs` | [`Problem`], [`Settings`], [`Form`], [`Stabilization`]: plain data |
+//! | `problem.rs` | [`Problem`], [`Settings`], [`Form`], [`FrictionSolver`], [`Stabilization`]: plain data |
 //! | `rhs.rs` | the right-hand side at one state ([`Simulation::evaluate`]) |
-//! | `friction.rs` | the fixed-point loop on the normal forces, with Aitken relaxation |
+//! | `friction/` | the loop on the normal forces: Newton's method, and the fixed point |
 //! | `rk4.rs` | [`Simulation`], the RK4 step and the run loop |
 //! | `stabilize.rs` | Baumgarte terms, [`project`], [`consistent_initial_state`] |
 //! | `error.rs` | [`SimError`] |
@@ -22,7 +22,7 @@ mod rk4;
 mod stabilize;
 
 pub use error::{SimError, FRICTION_TREND_WINDOW};
-pub use problem::{Form, Problem, Settings, Stabilization};
+pub use problem::{Form, FrictionSolver, Problem, Settings, Stabilization};
 pub use rk4::Simulation;
 pub use stabilize::{consistent_initial_state, project};
 

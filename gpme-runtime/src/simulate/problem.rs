@@ -28,6 +28,18 @@ pub enum Form {
     Multipliers,
 }
 
+/// How the friction loop finds the normal forces (see `friction/` in this module).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum FrictionSolver {
+    /// Newton's method where eq. (12) is projected ([`Form::Projected`]), falling back to the
+    /// fixed-point loop where it does not converge within a few evaluations; the multiplier
+    /// form always iterates the fixed point.
+    #[default]
+    Newton,
+    /// Substitution with Aitken's relaxation, every iteration a solve of eq. (12).
+    FixedPoint,
+}
+
 /// Integration settings. Defaults are the paper's: RK4 with `h = 1e-4 s` for 1 s, no
 /// stabilisation.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -43,8 +55,10 @@ pub struct Settings {
     /// The friction loop stops when no normal force changes by more than
     /// `friction_tolerance * (1 + |f_n|)` between iterations.
     pub friction_tolerance: f64,
-    /// Iteration cap of the friction loop.
+    /// Iteration cap of the friction loop (of Newton's method, which gives up sooner, and of
+    /// the fixed-point loop, each).
     pub friction_max_iterations: usize,
+    pub friction_solver: FrictionSolver,
     /// Tolerance of the position projection (max |Phi|).
     pub projection_tolerance: f64,
 }
@@ -58,6 +72,7 @@ impl Default for Settings {
             form: Form::Projected,
             friction_tolerance: 1e-10,
             friction_max_iterations: 100,
+            friction_solver: FrictionSolver::Newton,
             projection_tolerance: 1e-12,
         }
     }

@@ -4,14 +4,15 @@
 //! (`projected_terms`; with friction `projected_terms_and_joint_force_map`, which adds the
 //! joint-force map); a model that does not project gives its terms and [`gpme::project`] projects
 //! them. The projection is factorised once (or the multiplier form is used, see [`Form`]); the
-//! friction loop then re-solves only for new forces.
+//! friction loop then works on the solve's affine response to the forces (Newton's method,
+//! [`gpme::Response`]) or re-solves for new forces (the fixed point).
 //! The warm start of that loop and scratch (the terms, the projection and the force map, which
 //! every call writes in full) are all that is kept between calls, which is why this is a method
 //! of the workspace [`Simulation`] rather than a free function.
 
 use super::friction;
 use super::stabilize::baumgarte_bias;
-use super::{finite, Form, Problem, SimError, Simulation, Stabilization};
+use super::{finite, Form, FrictionSolver, Problem, SimError, Simulation, Stabilization};
 use crate::drive::Forces;
 use crate::gpme::{self, Gpme, GpmeError};
 use crate::state::{RightHandSide, Stage, State};
@@ -128,21 +129,30 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         };
         // The bias is the same for every solve of this stage: its part is computed once.
         let projected = gpme_sys.as_ref().map(|g| (g, g.bias(&bias)));
-        let solve = |friction: &[f64; N]| -> Result<[f64; N], SimError<N>> {
+        let forces = |friction: &[f64; N]| {
             let mut f = [0.0; N];
             for j in 0..N {
                 f[j] = applied[j] + friction[j] - terms.coriolis[j] - terms.gravity[j];
             }
+            f
+        };
+        let solve = |friction: &[f64; N]| -> Result<[f64; N], SimError<N>> {
+            let f = forces(friction);
             match &projected {
                 Some((g, prepared)) => Ok(g.solve_with(&f, prepared)),
                 None => gpme::multiplier_form(terms, &f, &bias).map(|(qdd, _)| qdd).map_err(singular),
             }
         };
-        let (qdd, friction, normal, iterations) = match &lugre_and_map {
-            None => (solve(&[0.0; N])?, [0.0; N], self.warm_normal_force, 0),
+        let (qdd, friction, normal, iterations, fell_back) = match &lugre_and_map {
+            None => (solve(&[0.0; N])?, [0.0; N], self.warm_normal_force, 0, false),
             Some((fr, map)) => {
-                let r = friction::resolve(map, s, fr, &mu, self.warm_normal_force, &self.settings, solve)?;
-                (r.qdd, r.friction, r.normal_force, r.iterations)
+                let response = match (&projected, self.settings.friction_solver) {
+                    (Some((g, prepared)), FrictionSolver::Newton) => Some(g.response(&forces(&[0.0; N]), prepared)),
+                    _ => None,
+                };
+                let warm = self.warm_normal_force;
+                let r = friction::resolve(map, s, fr, &mu, warm, &self.settings, response.as_ref(), solve)?;
+                (r.qdd, r.friction, r.normal_force, r.iterations, r.fell_back)
             }
         };
         if !finite(&qdd) || !finite(&zdot) {
@@ -152,6 +162,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         self.max_friction_iterations = self.max_friction_iterations.max(iterations);
         self.stages += 1;
         self.friction_iterations += iterations;
+        self.friction_fallbacks += usize::from(fell_back);
         Ok(Solved { qdd, zdot, friction, normal_force: normal, applied, bias, iterations })
     }
 }

@@ -26,6 +26,9 @@ pub struct Simulation<const N: usize, const M: usize> {
     /// Right-hand sides evaluated, and the friction loop's iterations over all of them.
     pub stages: usize,
     pub friction_iterations: usize,
+    /// Stages whose friction loop Newton's method gave up and the fixed-point loop finished
+    /// ([`super::FrictionSolver::Newton`]).
+    pub friction_fallbacks: usize,
     pub steps: usize,
     /// Scratch for a stage's terms, projection of eq. (12) and joint-force map, kept so that a
     /// stage does not clear them: every entry a solve reads is written first.
@@ -43,6 +46,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             max_friction_iterations: 0,
             stages: 0,
             friction_iterations: 0,
+            friction_fallbacks: 0,
             steps: 0,
             terms: Terms::default(),
             projected: Projected::default(),

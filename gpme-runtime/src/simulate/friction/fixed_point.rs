@@ -1,33 +1,12 @@
-//! The friction loop. LuGre friction (eq. 7-8) is proportional to each joint's normal force
-//! `f_n`, which Newton-Euler gives from `qdd`, which eq. (12) gives from the friction: a fixed
-//! point in `f_n`. Every iteration re-solves eq. (12) for new forces only (the factorisation is
-//! kept by the caller), and gets `f_n` from the generated affine joint-force map, which the
-//! caller evaluates once per state (with the terms, in one pass) because Newton-Euler is linear
-//! in `qdd`.
+//! Substitution on the normal forces with Aitken's relaxation: the loop for every form of
+//! eq. (12), and where Newton's method ([`super::newton`]) does not converge.
 
-use super::error::FRICTION_TREND_WINDOW;
-use super::{finite, Settings, SimError};
+use super::super::error::FRICTION_TREND_WINDOW;
+use super::super::{finite, Settings, SimError};
+use super::{ForceMap, Resolved};
 use crate::gpme;
 use crate::lugre::LuGre;
 use crate::state::State;
-
-/// The joint forces as an affine map of `qdd` at one state ([`crate::Model::joint_force_map`]):
-/// `force_j = f0[j] + f1[j] qdd`.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct ForceMap<const N: usize> {
-    pub f0: [[f64; 3]; N],
-    pub f1: [[[f64; N]; 3]; N],
-}
-
-/// The fixed point the loop found.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct Resolved<const N: usize> {
-    pub qdd: [f64; N],
-    /// Generalised friction forces at the fixed point.
-    pub friction: [f64; N],
-    pub normal_force: [f64; N],
-    pub iterations: usize,
-}
 
 /// Iterates from the normal forces `warm` (the last stage's, which are close) until no `f_n`
 /// changes by more than `settings.friction_tolerance * (1 + |f_n|)`. `mu` are the LuGre
@@ -70,7 +49,7 @@ pub(super) fn resolve<const N: usize>(
         }
         history[iterations % history.len()] = change;
         if change <= settings.friction_tolerance {
-            return Ok(Resolved { qdd, friction, normal_force: f_new, iterations });
+            return Ok(Resolved { qdd, friction, normal_force: f_new, iterations, fell_back: false });
         }
         // Plain substitution oscillates or diverges when friction feeds back strongly on the
         // normal forces: Aitken's dynamic relaxation (as in partitioned fluid-structure

@@ -1,0 +1,101 @@
+//! A solve of eq. (12) as an affine map of the forces, for the friction loop's Newton method.
+
+use super::{dot, Bias, Gpme};
+use crate::model::FixedSplit;
+
+/// Eq. (12) at one state as an affine map of forces added to `f`: `qdd(f + g) = qdd + B' B g`
+/// with `B = L^-1 T'` (`L L' = T' M T`), since a solve is `T (T' M T)^-1 T'` applied to the
+/// forces. `B` has `N - M` rows (the independent directions), so a loop over many `g` (the
+/// friction loop) works in those few numbers and needs no solve per iteration.
+#[derive(Clone, Copy, Debug)]
+pub struct Response<const N: usize, const M: usize> {
+    /// `qdd` for the forces `f` alone.
+    pub qdd: [f64; N],
+    /// `B`, row `r` for independent direction `r`; rows from `N - M` on are zero.
+    pub b: [[f64; N]; N],
+}
+
+impl<const N: usize, const M: usize> Response<N, M> {
+    /// `B g`, the coordinates of forces `g` in the independent directions.
+    #[inline(always)]
+    pub fn reduce(&self, g: &[f64; N]) -> [f64; N] {
+        let mut y = [0.0; N];
+        for r in 0..N.saturating_sub(M) {
+            y[r] = dot(&self.b[r], g);
+        }
+        y
+    }
+
+    /// `qdd + B' y`: the accelerations for added forces whose reduction is `y`.
+    #[inline(always)]
+    pub fn qdd_for(&self, y: &[f64; N]) -> [f64; N] {
+        let mut qdd = self.qdd;
+        for r in 0..N.saturating_sub(M) {
+            for k in 0..N {
+                qdd[k] += self.b[r][k] * y[r];
+            }
+        }
+        qdd
+    }
+}
+
+impl<const N: usize, const M: usize> Gpme<'_, N, M> {
+    /// The solve for `f` and a prepared bias, with its response to added forces
+    /// ([`Response`]).
+    #[inline(always)]
+    pub fn response(&self, f: &[f64; N], bias: &Bias<N, M>) -> Response<N, M> {
+        let n = N.saturating_sub(M);
+        let (p, FixedSplit { independent, dependent }) = (self.projected, &self.split);
+        let mut b = [[0.0; N]; N];
+        // Column k of T' is e_r at the independent coordinate i_r and row l of D at the
+        // dependent coordinate k_l; L^-1 of each.
+        for k in 0..N {
+            let mut col = [0.0; N];
+            for r in 0..n {
+                if independent[r] == k {
+                    col[r] = 1.0;
+                }
+            }
+            for l in 0..M {
+                if dependent[l] == k {
+                    col[..n].copy_from_slice(&p.d[l][..n]);
+                }
+            }
+            self.reduced.forward_first(&mut col, n);
+            for r in 0..n {
+                b[r][k] = col[r];
+            }
+        }
+        Response { qdd: self.solve_with(f, bias), b }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::gpme::{project, Gpme};
+    use crate::model::{fixed_split, Projected};
+    use crate::Terms;
+
+    /// `qdd(f) + B' B g` is the solve for `f + g`, for a split whose dependent coordinate is not
+    /// the last (so that `T'`'s columns are placed by the split, not by position).
+    #[test]
+    fn the_response_to_added_forces_is_the_solve_for_them() {
+        let mass = [[4.0, 1.0, 0.5], [1.0, 3.0, 0.2], [0.5, 0.2, 2.0]];
+        let terms = Terms::<3, 1> { mass, a: [[0.3, -1.0, 0.7]], ..Default::default() };
+        let split = fixed_split::<3, 1>(&[0, 2], &[1]).unwrap();
+        let mut projected = Projected::default();
+        project(&terms, &split, &mut projected).unwrap();
+        let g = Gpme::factor(&projected, &terms.a, &split).unwrap();
+        let (f, b) = ([1.0, -2.0, 0.5], [0.25]);
+        let bias = g.bias(&b);
+        let response = g.response(&f, &bias);
+        for added in [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.3, -2.0, 5.0]] {
+            let direct = g.solve(&core::array::from_fn(|k| f[k] + added[k]), &b);
+            let via = response.qdd_for(&response.reduce(&added));
+            for k in 0..3 {
+                assert!((direct[k] - via[k]).abs() < 1e-14, "{added:?}: {direct:?} vs {via:?}");
+            }
+        }
+        assert_eq!(response.b[2], [0.0; 3], "rows from N - M on are zero");
+    }
+}
