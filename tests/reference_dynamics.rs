@@ -307,8 +307,9 @@ fn a_friction_cap_reached_while_converging_is_reported_as_slow_not_divergent() {
 
 /// Newton's method and the fixed-point loop stop at the same tolerance on the same fixed point:
 /// at states of the paper's run, from the same (cold) start, they agree on `qdd` and the normal
-/// forces, and over the run on the end state; Newton takes fewer iterations in every stage of
-/// the run (at most 3 against at most 7) and never hands a stage to the fixed-point loop.
+/// forces, and over the run on the end state; Newton takes at most 3 iterations a stage against
+/// the fixed point's 7, never more at the sampled states, under 60 % of them in all, and never
+/// hands a stage of the run to the fixed-point loop.
 #[test]
 fn newton_and_the_fixed_point_find_the_same_friction() {
     let model = paper_4link::Model::default();

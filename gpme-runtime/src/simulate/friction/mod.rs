@@ -43,8 +43,8 @@ pub(super) struct Resolved<const N: usize> {
 /// not depend on `f_n`; `solve` gives `qdd` for friction forces, and `response`, where eq. (12)
 /// is projected and [`super::FrictionSolver::Newton`] is chosen, the same as an affine map, for
 /// Newton's method. Where Newton does not converge within a few evaluations (or cannot take a
-/// step: a zero normal force, a singular Jacobian), the fixed-point loop starts again from
-/// `warm` with its own cap; the iterations returned count both. Inlined into the stage, so that
+/// step: a singular `I - J`, a change that does not shrink), the fixed-point loop starts again
+/// from `warm` with its own cap; the iterations returned count both. Inlined into the stage, so that
 /// the solves index with the split's constants where the model declares them
 /// ([`crate::Model::split`]).
 #[allow(clippy::too_many_arguments)]
@@ -75,52 +75,84 @@ pub(super) fn resolve<const N: usize, const M: usize>(
 mod tests {
     use super::*;
 
-    /// Two joints whose friction is `0.5 f_n` and whose accelerations are their friction forces
-    /// (`B = I`, `qdd_0 = 0`); joint 0's reaction is `qdd_1 - 1` and joint 1's `1 + 0.1 qdd_0`,
-    /// both along x, so `f_n = (|0.5 f_n1 - 1|, |1 + 0.05 f_n0|)`.
-    fn two_joints() -> (ForceMap<2>, Response<2, 0>, [LuGre; 2]) {
-        let mut map = ForceMap { f0: [[0.0; 3]; 2], f1: [[[0.0; 2]; 3]; 2] };
-        (map.f0[0][0], map.f1[0][0]) = (-1.0, [0.0, 1.0]);
-        (map.f0[1][0], map.f1[1][0]) = (1.0, [0.1, 0.0]);
-        let response = Response { qdd: [0.0; 2], b: [[1.0, 0.0], [0.0, 1.0]] };
+    /// A loop whose accelerations are the friction forces (`B = I`, `qdd_0 = 0`), friction
+    /// `c f_n` at every joint (`lugre.force(mu, f_n) = -mu f_n`, so `mu = -c`), and reactions
+    /// along x: `r_j = f0_j + f1_j qdd`.
+    fn problem<const N: usize>(f0: [f64; N], f1: [[f64; N]; N]) -> (ForceMap<N>, Response<N, 0>, [LuGre; N]) {
+        let mut map = ForceMap { f0: [[0.0; 3]; N], f1: [[[0.0; N]; 3]; N] };
+        for j in 0..N {
+            (map.f0[j][0], map.f1[j][0]) = (f0[j], f1[j]);
+        }
+        let response = Response::<N, 0> {
+            qdd: [0.0; N],
+            b: core::array::from_fn(|r| core::array::from_fn(|k| f64::from(u8::from(r == k)))),
+        };
         let lugre =
             LuGre { mu_s: 0.0, mu_k: 0.0, sigma0: 0.0, sigma1: 0.0, sigma2: 0.0, stribeck_velocity: 1.0, lever: 1.0 };
-        (map, response, [lugre; 2])
+        (map, response, [lugre; N])
     }
 
-    fn resolve_from(warm: [f64; 2], newton: bool) -> Resolved<2> {
-        let (map, response, lugre) = two_joints();
-        let s = State { t: 0.0, q: [0.0; 2], qd: [0.0; 2], z: [0.0; 2] };
-        let settings = Settings::default();
-        let solve = |friction: &[f64; 2]| Ok(response.qdd_for(&response.reduce(friction)));
-        // lugre.force(mu, f_n) = -mu f_n: mu = -0.5 gives 0.5 f_n.
-        resolve(&map, &s, &lugre, &[-0.5; 2], warm, &settings, newton.then_some(&response), solve).unwrap()
+    fn resolve_with<const N: usize>(
+        f0: [f64; N],
+        f1: [[f64; N]; N],
+        c: f64,
+        warm: [f64; N],
+        newton: bool,
+    ) -> Result<Resolved<N>, SimError<N>> {
+        let (map, response, lugre) = problem(f0, f1);
+        let s = State { t: 0.0, q: [0.0; N], qd: [0.0; N], z: [0.0; N] };
+        let solve = |friction: &[f64; N]| Ok(response.qdd_for(&response.reduce(friction)));
+        let newton = newton.then_some(&response);
+        resolve(&map, &s, &lugre, &[-c; N], warm, &Settings::default(), newton, solve)
     }
 
-    /// The fixed point is `f_n1 = 1.05 / 1.025`, `f_n0 = 1 - 0.5 f_n1` (both reactions positive).
-    fn check(r: &Resolved<2>) {
-        let f1 = 1.05 / 1.025;
-        assert!((r.normal_force[1] - f1).abs() < 1e-9 && (r.normal_force[0] - (1.0 - 0.5 * f1)).abs() < 1e-9, "{r:?}");
-        assert!(
-            (r.qdd[0] - 0.5 * r.normal_force[0]).abs() < 1e-9 && (r.friction[1] - 0.5 * r.normal_force[1]).abs() < 1e-9
-        );
-    }
-
-    /// From the warm start `(1, 2)` joint 0's reaction is exactly zero, where `|r|` has no
-    /// derivative: Newton gives up at its first evaluation and the fixed-point loop, starting
-    /// again from the warm start, finds the fixed point; the iterations count both.
+    /// Two joints with friction `0.5 f_n`, reactions `0.5 f_n1 - 1` and `1 + 0.05 f_n0`: the
+    /// fixed point is `f_n1 = 1.05 / 1.025`, `f_n0 = 1 - 0.5 f_n1`. From `(1, 2)` joint 0's
+    /// reaction is exactly zero, where `|r|` has no derivative: Newton takes 0 there and finds
+    /// the fixed point itself, in fewer evaluations than the fixed-point loop.
     #[test]
-    fn newton_hands_a_stage_with_a_zero_normal_force_to_the_fixed_point() {
-        let fixed = resolve_from([1.0, 2.0], false);
-        let handed = resolve_from([1.0, 2.0], true);
-        check(&fixed);
-        check(&handed);
-        assert!(!fixed.fell_back && handed.fell_back);
+    fn newton_steps_over_a_zero_reaction() {
+        let two = |newton| resolve_with([-1.0, 1.0], [[0.0, 1.0], [0.1, 0.0]], 0.5, [1.0, 2.0], newton).unwrap();
+        let (newton, fixed) = (two(true), two(false));
+        let f1 = 1.05 / 1.025;
+        for r in [&newton, &fixed] {
+            assert!(
+                (r.normal_force[1] - f1).abs() < 1e-9 && (r.normal_force[0] - (1.0 - 0.5 * f1)).abs() < 1e-9,
+                "{r:?}"
+            );
+            assert!(
+                (r.qdd[0] - 0.5 * r.normal_force[0]).abs() < 1e-9
+                    && (r.friction[1] - 0.5 * r.normal_force[1]).abs() < 1e-9
+            );
+            assert!(!r.fell_back);
+        }
+        assert!(newton.iterations < fixed.iterations, "{newton:?} vs {fixed:?}");
+    }
+
+    /// `f_n = |f_n - 1|` from 2: on the branch Newton starts on the map's slope is 1, so
+    /// `I - V U` is singular and Newton gives up at its first evaluation; the fixed-point loop,
+    /// starting again from the warm start, finds `f_n = 0.5`, and the iterations count both.
+    #[test]
+    fn newton_hands_a_stage_it_cannot_step_to_the_fixed_point() {
+        let one = |newton| resolve_with([-1.0], [[1.0]], 1.0, [2.0], newton).unwrap();
+        let (handed, fixed) = (one(true), one(false));
+        assert!((handed.normal_force[0] - 0.5).abs() < 1e-9, "{handed:?}");
+        assert!(handed.fell_back && !fixed.fell_back);
         assert_eq!(handed.iterations, fixed.iterations + 1);
         assert_eq!(handed.normal_force, fixed.normal_force);
-        // From elsewhere Newton finds it itself, in fewer evaluations.
-        let newton = resolve_from([1.0, 1.0], true);
-        check(&newton);
-        assert!(!newton.fell_back && newton.iterations < resolve_from([1.0, 1.0], false).iterations, "{newton:?}");
+    }
+
+    /// `f_n = |1 + 2 f_n|` has no fixed point: Newton's change does not shrink at its second
+    /// evaluation (from 0: 1, then -1, whose map is 1 again) and it gives up there, not at its
+    /// limit; the fixed-point loop then reports what it saw at its own cap.
+    #[test]
+    fn without_a_fixed_point_both_give_up() {
+        let (map, response, lugre) = problem([1.0], [[2.0]]);
+        let newton = newton::resolve(&map, &lugre, &[-1.0], [0.0], &Settings::default(), &response);
+        assert_eq!(newton.err(), Some(2));
+        let err = resolve_with([1.0], [[2.0]], 1.0, [0.0], true).unwrap_err();
+        let SimError::FrictionNotConverged { iterations, change, .. } = err else { panic!("{err}") };
+        assert_eq!(iterations, Settings::default().friction_max_iterations);
+        assert!(change > 1e-3, "{err}");
     }
 }

@@ -6,7 +6,8 @@
 //! independent directions, and the fixed point is `f_n = |r(f_n)|`, joint by joint. An
 //! evaluation of that map costs no solve. Its Jacobian `U V` (`U_j = r_j' P_j / |r_j|`) has rank
 //! `N - M`, so the Newton step `(I - U V) d = |r| - f_n` is solved through the `N - M`-square
-//! `I - V U` (Woodbury). From the warm start the first change is 1e-7 to 1e-3 (BENCHMARKS.md),
+//! `I - V U` (Woodbury). From the warm start the first change is 3e-7 to 9e-5 at the median of
+//! an RK4 stage, up to 2e-3 in fast transients of the bristle state (BENCHMARKS.md),
 //! and the map is nearly linear (`|r|` curves only across `r`), so the second or third
 //! evaluation meets the tolerance where substitution, contracting by about 0.1, needs four or
 //! five even with Aitken's relaxation.
@@ -21,9 +22,9 @@ use crate::lugre::LuGre;
 /// three from the warm start.
 const NEWTON_EVALUATIONS: usize = 6;
 
-/// The fixed point, or the number of evaluations spent when Newton gives up: the change did not
-/// shrink, a normal force is zero (where `|r|` has no derivative), `I - V U` is singular, or
-/// [`NEWTON_EVALUATIONS`] (or the settings' cap, if lower) were not enough.
+/// The fixed point, or the number of evaluations spent when Newton gives up: a normal force is
+/// not finite, the change did not shrink, `I - V U` is singular, or [`NEWTON_EVALUATIONS`] (or
+/// the settings' cap, if lower) were not enough.
 #[inline(always)]
 pub(super) fn resolve<const N: usize, const M: usize>(
     map: &ForceMap<N>,
@@ -74,7 +75,7 @@ pub(super) fn resolve<const N: usize, const M: usize>(
             change = change.max((f_new[j] - normal[j]).abs() / (1.0 + f_new[j]));
         }
         // (`f64::max` skips a NaN, so the forces themselves are checked.)
-        if !finite(&f_new) || change >= last_change {
+        if !finite(&f_new) || !finite(&normal) || change >= last_change {
             return Err(evaluation);
         }
         if change <= settings.friction_tolerance {
@@ -86,16 +87,17 @@ pub(super) fn resolve<const N: usize, const M: usize>(
             return Ok(Resolved { qdd, friction, normal_force: f_new, iterations: evaluation, fell_back: false });
         }
         last_change = change;
-        // U_j = d|r_j|/dy, and the step through I - V U: d = R + U (I - V U)^-1 V R.
+        // U_j = d|r_j|/dy, and the step through I - V U: d = R + U (I - V U)^-1 V R. Where
+        // r_j = 0, |r_j| has no derivative; 0 is in its subdifferential and is exact for a joint
+        // that carries no load whatever the friction (an iterate that only lands there once is
+        // caught by the change not shrinking).
         let mut u = [[0.0; N]; N];
         for j in 0..N {
-            // A finite square root: zero is the one value with no derivative.
-            if f_new[j] == 0.0 {
-                return Err(evaluation);
-            }
-            let inv = 1.0 / f_new[j];
-            for r in 0..n {
-                u[j][r] = (reaction[j][0] * p[j][0][r] + reaction[j][1] * p[j][1][r]) * inv;
+            if f_new[j] > 0.0 {
+                let inv = 1.0 / f_new[j];
+                for r in 0..n {
+                    u[j][r] = (reaction[j][0] * p[j][0][r] + reaction[j][1] * p[j][1][r]) * inv;
+                }
             }
         }
         let (mut s, mut w) = ([[0.0; N]; N], [0.0; N]);
