@@ -14,7 +14,8 @@
 //! `qdd_dc = D qdd_ic + c` with `c = -K_dc^-1 b`, so with `T = [I; D]` (the map of eq. 11 from
 //! the independent velocities to all of them) eq. (12) is the symmetric positive definite
 //! system `(T' M T) qdd_ic = T' (F - M c)` in the independent accelerations alone: it is solved
-//! so, by Cholesky, rather than as one `N`-by-`N` system with pivoting (the same equations).
+//! so, by `L P L'` ([`Ldlt`]), rather than as one `N`-by-`N` system with pivoting (the same
+//! equations).
 //! What a solve needs of one state, `D`, `T' M T`, `T' M` at the dependent columns and
 //! `K_dc^-1`, is a [`Projected`]: a generated model with one to three constraints derives it
 //! with its terms (`K_dc^-1` by its adjugate, [`crate::Model::projected_terms`]), and
@@ -37,7 +38,7 @@ mod response;
 
 pub use response::Response;
 
-use crate::linalg::{Cholesky, Lu, Singular, PIVOT_TOLERANCE};
+use crate::linalg::{Ldlt, Lu, Singular, PIVOT_TOLERANCE};
 use crate::model::{fixed_split, FixedSplit, Projected};
 use crate::Terms;
 
@@ -159,7 +160,7 @@ pub fn project<const N: usize, const M: usize>(
     Ok(())
 }
 
-/// Eq. (12) factorised at one state: the projected mass matrix by Cholesky over a
+/// Eq. (12) factorised at one state: the projected mass matrix by `L P L'` over a
 /// [`Projected`]; the right-hand side can be re-solved for different forces (the friction loop
 /// changes only `Q`).
 #[derive(Clone, Copy, Debug)]
@@ -167,7 +168,7 @@ pub struct Gpme<'a, const N: usize, const M: usize> {
     split: FixedSplit<N, M>,
     projected: &'a Projected<N, M>,
     /// `T' M T` over the independent coordinates, factorised.
-    reduced: Cholesky<N>,
+    reduced: Ldlt<N>,
 }
 
 /// Why eq. (12) could not be solved.
@@ -211,7 +212,7 @@ impl<'a, const N: usize, const M: usize> Gpme<'a, N, M> {
             return Err(GpmeError::SingularKdc);
         }
         let n = N.saturating_sub(M);
-        let reduced = Cholesky::new_partial(&projected.mass, n).map_err(|_| GpmeError::SingularSystem)?;
+        let reduced = Ldlt::new_partial(&projected.mass, n).map_err(|_| GpmeError::SingularSystem)?;
         Ok(Gpme { split: *split, projected, reduced })
     }
 

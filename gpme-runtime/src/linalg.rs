@@ -1,5 +1,6 @@
-//! LU factorisation with partial pivoting on fixed-size arrays: the only dense solver the
-//! integrator needs. Stack storage, no allocation, no `std`.
+//! LU factorisation with partial pivoting, and `L P L'` of symmetric positive definite
+//! matrices, on fixed-size arrays: the dense solvers the integrator needs. Stack storage, no
+//! allocation, no `std`.
 
 /// A square matrix whose LU factorisation broke down: the largest pivot left was at most
 /// `tolerance` times the largest entry of the matrix.
@@ -101,46 +102,51 @@ impl<const N: usize> Lu<N> {
     }
 }
 
-/// `A = L L'` of the leading `n`-by-`n` block of a symmetric positive definite matrix (the
-/// projected mass matrix of eq. 12), stored in place; half the work of an LU and no pivoting.
+/// `A = L P L'` (unit lower `L`, diagonal `P` of pivots) of the leading `n`-by-`n` block of a
+/// symmetric positive definite matrix (the projected mass matrix of eq. 12), stored in place;
+/// half the work of an LU, no pivoting, and unlike Cholesky's `L L'` no square root, whose
+/// latency would sit on the stage's critical path between the terms and `qdd`.
 #[derive(Clone, Copy, Debug)]
-pub struct Cholesky<const N: usize> {
+pub struct Ldlt<const N: usize> {
+    /// `L` below the diagonal.
     l: [[f64; N]; N],
-    inv_diag: [f64; N],
+    /// `1 / P`: a solve multiplies by it (see [`Lu`]).
+    inv_pivot: [f64; N],
     n: usize,
 }
 
-impl<const N: usize> Cholesky<N> {
-    /// Fails at the first column whose pivot is not positive beyond [`PIVOT_TOLERANCE`] of the
-    /// largest diagonal entry (not positive definite, or NaN).
+impl<const N: usize> Ldlt<N> {
+    /// Fails at the first column whose pivot `P_j` is not positive beyond [`PIVOT_TOLERANCE`] of
+    /// the largest diagonal entry (not positive definite, or NaN).
     #[inline(always)]
-    pub fn new_partial(a: &[[f64; N]; N], n: usize) -> Result<Cholesky<N>, Singular> {
-        let mut l = [[0.0; N]; N];
-        let mut inv_diag = [0.0; N];
+    pub fn new_partial(a: &[[f64; N]; N], n: usize) -> Result<Ldlt<N>, Singular> {
+        let (mut l, mut inv_pivot, mut d) = ([[0.0; N]; N], [0.0; N], [0.0; N]);
         let mut scale = 0.0f64;
         for (i, row) in a[..n].iter().enumerate() {
             scale = scale.max(row[i].abs());
         }
         for j in 0..n {
-            let mut d = a[j][j];
+            // `ld[k] = L[j][k] P[k]`, shared by the pivot and the column below it.
+            let mut ld = [0.0; N];
+            let mut dj = a[j][j];
             for k in 0..j {
-                d -= l[j][k] * l[j][k];
+                ld[k] = l[j][k] * d[k];
+                dj -= l[j][k] * ld[k];
             }
-            if d.is_nan() || d <= PIVOT_TOLERANCE * scale {
+            if dj.is_nan() || dj <= PIVOT_TOLERANCE * scale {
                 return Err(Singular { column: j });
             }
-            let r = crate::math::sqrt(d);
-            l[j][j] = r;
-            inv_diag[j] = 1.0 / r;
+            d[j] = dj;
+            inv_pivot[j] = 1.0 / dj;
             for i in j + 1..n {
                 let mut v = a[i][j];
                 for k in 0..j {
-                    v -= l[i][k] * l[j][k];
+                    v -= l[i][k] * ld[k];
                 }
-                l[i][j] = v * inv_diag[j];
+                l[i][j] = v * inv_pivot[j];
             }
         }
-        Ok(Cholesky { l, inv_diag, n })
+        Ok(Ldlt { l, inv_pivot, n })
     }
 
     /// Solves `A x = b` for the leading `n` entries, in place.
@@ -149,22 +155,25 @@ impl<const N: usize> Cholesky<N> {
         self.solve_first(b, self.n);
     }
 
-    /// [`Cholesky::solve`] for a caller that knows the size `n` it factorised (a constant there,
+    /// [`Ldlt::solve`] for a caller that knows the size `n` it factorised (a constant there,
     /// so that the loops unroll).
     #[inline]
     pub(crate) fn solve_first(&self, b: &mut [f64; N], n: usize) {
         self.forward_first(b, n);
+        for i in 0..n {
+            b[i] *= self.inv_pivot[i];
+        }
         for i in (0..n).rev() {
             let mut s = b[i];
             for k in i + 1..n {
                 s -= self.l[k][i] * b[k];
             }
-            b[i] = s * self.inv_diag[i];
+            b[i] = s;
         }
     }
 
-    /// The first half of a solve, `L x = b` for the leading `n` entries, in place: `|x|^2` is
-    /// `b' A^-1 b`, which is how the friction loop's Newton iteration writes a solve's response.
+    /// The first part of a solve, `L x = b` for the leading `n` entries, in place: `x' P^-1 x`
+    /// is `b' A^-1 b`, which is how the friction loop's Newton method writes a solve's response.
     #[inline]
     pub(crate) fn forward_first(&self, b: &mut [f64; N], n: usize) {
         debug_assert_eq!(n, self.n);
@@ -173,8 +182,13 @@ impl<const N: usize> Cholesky<N> {
             for k in 0..i {
                 s -= self.l[i][k] * b[k];
             }
-            b[i] = s * self.inv_diag[i];
+            b[i] = s;
         }
+    }
+
+    /// `1 / P`.
+    pub(crate) fn inverse_pivots(&self) -> &[f64; N] {
+        &self.inv_pivot
     }
 }
 
@@ -200,9 +214,9 @@ mod tests {
     }
 
     #[test]
-    fn cholesky_solves_and_refuses_what_is_not_positive_definite() {
+    fn ldlt_solves_and_refuses_what_is_not_positive_definite() {
         let a = [[4.0, 2.0, 0.6, 9.0], [2.0, 5.0, 1.0, 9.0], [0.6, 1.0, 3.0, 9.0], [9.0, 9.0, 9.0, 9.0]];
-        let c = Cholesky::new_partial(&a, 3).unwrap();
+        let c = Ldlt::new_partial(&a, 3).unwrap();
         let mut b = [1.0, -2.0, 0.5, 7.0];
         c.solve(&mut b);
         for i in 0..3 {
@@ -210,7 +224,7 @@ mod tests {
             assert!((r - [1.0, -2.0, 0.5][i]).abs() < 1e-14, "{i}: {r}");
         }
         assert_eq!(b[3], 7.0, "entries past n are left alone");
-        assert!(Cholesky::new_partial(&[[1.0, 2.0], [2.0, 1.0]], 2).is_err());
-        assert!(Cholesky::new_partial(&[[f64::NAN, 0.0], [0.0, 1.0]], 2).is_err());
+        assert!(Ldlt::new_partial(&[[1.0, 2.0], [2.0, 1.0]], 2).is_err());
+        assert!(Ldlt::new_partial(&[[f64::NAN, 0.0], [0.0, 1.0]], 2).is_err());
     }
 }

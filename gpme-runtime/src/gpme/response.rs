@@ -1,27 +1,32 @@
 //! A solve of eq. (12) as an affine map of the forces, for the friction loop's Newton method.
 
 use super::{dot, Bias, Gpme};
+#[cfg(doc)]
+use crate::linalg::Ldlt;
 use crate::model::FixedSplit;
 
-/// Eq. (12) at one state as an affine map of forces added to `f`: `qdd(f + g) = qdd + B' B g`
-/// with `B = L^-1 T'` (`L L' = T' M T`), since a solve is `T (T' M T)^-1 T'` applied to the
-/// forces. `B` has `N - M` rows (the independent directions), so a loop over many `g` (the
-/// friction loop) works in those few numbers and needs no solve per iteration.
+/// Eq. (12) at one state as an affine map of forces added to `f`:
+/// `qdd(f + g) = qdd + B' P^-1 B g` with `B = L^-1 T'` (`L P L' = T' M T`, [`Ldlt`]), since a solve is
+/// `T (T' M T)^-1 T'` applied to the forces. `B` has `N - M` rows (the independent
+/// directions), so a loop over many `g` (the friction loop) works in those few numbers and needs
+/// no solve per iteration.
 #[derive(Clone, Copy, Debug)]
 pub struct Response<const N: usize, const M: usize> {
     /// `qdd` for the forces `f` alone.
     pub qdd: [f64; N],
     /// `B`, row `r` for independent direction `r`; rows from `N - M` on are zero.
     pub b: [[f64; N]; N],
+    /// `P^-1`, the first `N - M` entries.
+    pub inv_pivot: [f64; N],
 }
 
 impl<const N: usize, const M: usize> Response<N, M> {
-    /// `B g`, the coordinates of forces `g` in the independent directions.
+    /// `P^-1 B g`, the coordinates of forces `g` in the independent directions.
     #[inline(always)]
     pub fn reduce(&self, g: &[f64; N]) -> [f64; N] {
         let mut y = [0.0; N];
         for r in 0..N.saturating_sub(M) {
-            y[r] = dot(&self.b[r], g);
+            y[r] = self.inv_pivot[r] * dot(&self.b[r], g);
         }
         y
     }
@@ -66,7 +71,7 @@ impl<const N: usize, const M: usize> Gpme<'_, N, M> {
                 b[r][k] = col[r];
             }
         }
-        Response { qdd: self.solve_with(f, bias), b }
+        Response { qdd: self.solve_with(f, bias), b, inv_pivot: *self.reduced.inverse_pivots() }
     }
 }
 
@@ -76,7 +81,7 @@ mod tests {
     use crate::model::{fixed_split, Projected};
     use crate::Terms;
 
-    /// `qdd(f) + B' B g` is the solve for `f + g`, for a split whose dependent coordinate is not
+    /// `qdd(f) + B' P^-1 B g` is the solve for `f + g`, for a split whose dependent coordinate is not
     /// the last (so that `T'`'s columns are placed by the split, not by position).
     #[test]
     fn the_response_to_added_forces_is_the_solve_for_them() {

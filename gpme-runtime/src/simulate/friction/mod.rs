@@ -86,6 +86,7 @@ mod tests {
         let response = Response::<N, 0> {
             qdd: [0.0; N],
             b: core::array::from_fn(|r| core::array::from_fn(|k| f64::from(u8::from(r == k)))),
+            inv_pivot: [1.0; N],
         };
         let lugre =
             LuGre { mu_s: 0.0, mu_k: 0.0, sigma0: 0.0, sigma1: 0.0, sigma2: 0.0, stribeck_velocity: 1.0, lever: 1.0 };

@@ -1,7 +1,7 @@
 //! Newton's method on the normal forces, where eq. (12) is projected.
 //!
 //! Eq. (8) is linear in `f_n` (`friction_j = -mu_j lever_j f_n_j`), a solve of eq. (12) is
-//! affine in the forces (`qdd = qdd_0 + B' B friction`, [`Response`]) and the joint forces are
+//! affine in the forces (`qdd = qdd_0 + B' P^-1 B friction`, [`Response`]) and the joint forces are
 //! affine in `qdd`; so the reactions are `r_j = a_j + P_j y` with `y = V f_n` in the `N - M`
 //! independent directions, and the fixed point is `f_n = |r(f_n)|`, joint by joint. An
 //! evaluation of that map costs no solve. Its Jacobian `U V` (`U_j = r_j' P_j / |r_j|`) has rank
@@ -35,12 +35,12 @@ pub(super) fn resolve<const N: usize, const M: usize>(
     response: &Response<N, M>,
 ) -> Result<Resolved<N>, usize> {
     let n = N.saturating_sub(M);
-    // V = B diag(friction per unit normal force), so that y = B friction = V f_n.
+    // V = P^-1 B diag(friction per unit normal force), so that y = P^-1 B friction = V f_n.
     let mut v = [[0.0; N]; N];
     for j in 0..N {
         let per_normal = lugre[j].force(mu[j], 1.0);
         for r in 0..n {
-            v[r][j] = response.b[r][j] * per_normal;
+            v[r][j] = response.inv_pivot[r] * response.b[r][j] * per_normal;
         }
     }
     // The joint forces' x and y rows over the independent directions: r_j = a_j + P_j y.
