@@ -2,7 +2,8 @@
 //! `f_n`, which Newton-Euler gives from `qdd`, which eq. (12) gives from the friction: a fixed
 //! point in `f_n`. Newton-Euler is linear in `qdd`, so the caller evaluates the joint forces once
 //! per state as an affine map of `qdd` (the generated joint-force map, with the terms in one
-//! pass), and eq. (12) is factorised once per state, so the loop re-solves for new forces only.
+//! pass), and eq. (12) is factorised once per state: the fixed-point loop re-solves for new
+//! forces only, and Newton's method works on the solve written as an affine map of the forces.
 //!
 //! | file | what |
 //! |---|---|
@@ -44,8 +45,8 @@ pub(super) struct Resolved<const N: usize> {
 /// is projected and [`super::FrictionSolver::Newton`] is chosen, the same as an affine map, for
 /// Newton's method. Where Newton does not converge within a few evaluations (or cannot take a
 /// step: a singular `I - J`, a change that does not shrink), the fixed-point loop starts again
-/// from `warm` with its own cap; the iterations returned count both. Inlined into the stage, so that
-/// the solves index with the split's constants where the model declares them
+/// from `warm` with its own cap; the iterations returned count both. Inlined into the stage, so
+/// that the solves index with the split's constants where the model declares them
 /// ([`crate::Model::split`]).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
