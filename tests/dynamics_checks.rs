@@ -414,3 +414,52 @@ fn generated_projections_of_eq_12_are_the_numeric_projections_of_the_terms() {
     check_projection(&puma560::Model::default(), false, 114);
     check_projection(&gpme_models::puma560_circle::Model::default(), false, 115);
 }
+
+/// Every generated function runs one of two copies of its body, for the x86-64 baseline or, where
+/// the CPU has it, for AVX2 (`gpme::runtime::cpu`): both compute the same bits (no FMA is
+/// enabled, and the compiler does not reorder floating-point operations), so which copy a
+/// machine runs changes no result. Where the CPU lacks AVX2 both sides are the baseline copy
+/// and the test can only pass.
+#[test]
+fn the_avx2_copy_computes_the_baseline_copys_bits() {
+    eprintln!("AVX2 here: {}", gpme::runtime::cpu::avx2());
+    macro_rules! same {
+        ($model:ident, $n:expr, $m:expr) => {{
+            let p = $model::Params::default();
+            let path = gpme::runtime::PathParameter::default();
+            let mut rng = Rng::new(0x5eed);
+            for _ in 0..200 {
+                let q: [f64; $n] = arr(&rng.vec($n, -4.0, 4.0));
+                let qd: [f64; $n] = arr(&rng.vec($n, -3.0, 3.0));
+                let qdd: [f64; $n] = arr(&rng.vec($n, -9.0, 9.0));
+                let t = rng.uniform(0.0, 1.0);
+                let (mut a, mut b) = (Terms::<$n, $m>::default(), Terms::<$n, $m>::default());
+                let (mut fa, mut fb) = (([[0.0; 3]; $n], [[[0.0; $n]; 3]; $n]), ([[0.0; 3]; $n], [[[0.0; $n]; 3]; $n]));
+                $model::terms_and_joint_force_map(&p, &q, &qd, t, &path, &mut a, &mut fa.0, &mut fa.1);
+                $model::portable::terms_and_joint_force_map(&p, &q, &qd, t, &path, &mut b, &mut fb.0, &mut fb.1);
+                assert_eq!(format!("{a:?} {fa:?}"), format!("{b:?} {fb:?}"), "{} at {q:?}", stringify!($model));
+                let (mut ia, mut ib) = ([0.0; $n], [0.0; $n]);
+                $model::inverse_dynamics(&p, &q, &qd, &qdd, &mut ia);
+                $model::portable::inverse_dynamics(&p, &q, &qd, &qdd, &mut ib);
+                assert_eq!(format!("{ia:?}"), format!("{ib:?}"));
+            }
+        }};
+    }
+    same!(paper_4link, 4, 2);
+    same!(puma560, 6, 0);
+    same!(panda, 7, 0);
+    same!(planar_2r, 2, 0);
+    // And the projection the paper's stage takes.
+    let p = paper_4link::Params::default();
+    let path = gpme::runtime::PathParameter::default();
+    let mut rng = Rng::new(7);
+    for _ in 0..200 {
+        let q: [f64; 4] = arr(&rng.vec(4, -4.0, 4.0));
+        let qd: [f64; 4] = arr(&rng.vec(4, -3.0, 3.0));
+        let (mut a, mut b) =
+            ((Terms::<4, 2>::default(), Projected::<4, 2>::default()), (Terms::default(), Projected::default()));
+        paper_4link::projected_terms(&p, &q, &qd, 0.0, &path, &mut a.0, &mut a.1);
+        paper_4link::portable::projected_terms(&p, &q, &qd, 0.0, &path, &mut b.0, &mut b.1);
+        assert_eq!(format!("{a:?}"), format!("{b:?}"), "at {q:?}");
+    }
+}

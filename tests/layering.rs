@@ -130,7 +130,7 @@ fn runtime_modules_use_only_modules_further_down() {
         &["model"],
         &["time_law"],
         &["linalg"],
-        &["math"],
+        &["math", "cpu"],
     ];
     let wrong = upward_uses(&root().join("gpme-runtime/src"), layers);
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));

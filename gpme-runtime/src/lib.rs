@@ -15,10 +15,11 @@
 //! | [`drive`], [`lugre`] | applied forces: drives, user forces, LuGre friction (eq. 6-8) |
 //! | `model` | the [`Model`] trait and the types generated code writes into |
 //! | [`time_law`] | time laws `s(t)` of timed patterns (a model holds one) |
-//! | [`linalg`], [`math`] | fixed-size LU; float functions from `std` or `libm` |
+//! | [`linalg`], [`math`], [`cpu`] | fixed-size LU and `L P L'`; float functions from `std` or `libm`; whether the CPU has AVX2 |
 #![cfg_attr(not(feature = "std"), no_std)]
 
 pub mod control;
+pub mod cpu;
 pub mod drive;
 #[cfg(feature = "std")]
 pub mod eval;

@@ -78,7 +78,7 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
     let attrs = &model.attrs;
     let name_str = name.to_string();
 
-    let mut fn_items = Vec::new();
+    let (mut fn_items, mut portable_items, mut avx2_items) = (Vec::new(), Vec::new(), Vec::new());
     let mut ops_items = Vec::new();
     let mut text = String::new();
     let mut latex = String::new();
@@ -144,20 +144,36 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
         };
         let is_scalar = matches!(f.name.as_str(), "kinetic_energy" | "potential_energy");
         let doc = format!("Generated `{}`: {} operations after CSE.", f.name, ops.total());
-        let item = if is_scalar {
-            quote! {
-                #[doc = #doc]
-                #[allow(unused_variables, unused_mut, clippy::all)]
-                pub fn #ident #sig { let mut out = 0.0f64; #b out }
-            }
+        let block = if is_scalar {
+            quote! { { let mut out = 0.0f64; #b out } }
         } else {
-            quote! {
-                #[doc = #doc]
-                #[allow(unused_variables, clippy::all)]
-                pub fn #ident #sig { #b }
-            }
+            quote! { { #b } }
         };
-        fn_items.push(item);
+        let args = argument_names(&sig);
+        // One body, compiled twice: for the x86-64 baseline and, chosen at run time, for AVX2,
+        // whose three-operand instructions drop the baseline's register copies (without FMA,
+        // so that both compute the same bits: `tests/cpu_versions.rs`).
+        fn_items.push(quote! {
+            #[doc = #doc]
+            #[inline]
+            pub fn #ident #sig {
+                #[cfg(target_arch = "x86_64")]
+                if ::gpme::runtime::cpu::avx2() {
+                    // SAFETY: the CPU has AVX2, the one feature `avx2::` is compiled for.
+                    return unsafe { avx2::#ident(#(#args),*) };
+                }
+                portable::#ident(#(#args),*)
+            }
+        });
+        portable_items.push(quote! {
+            #[allow(unused_variables, unused_mut, clippy::all)]
+            #[inline(always)]
+            pub fn #ident #sig #block
+        });
+        avx2_items.push(quote! {
+            #[target_feature(enable = "avx2")]
+            pub(super) unsafe fn #ident #sig { super::portable::#ident(#(#args),*) }
+        });
     }
 
     let params = &model.params;
@@ -300,6 +316,20 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
 
             #(#fn_items)*
 
+            /// The generated functions for the x86-64 baseline (what the functions above run
+            /// where the CPU lacks AVX2, and on other targets).
+            #[doc(hidden)]
+            pub mod portable {
+                use super::*;
+                #(#portable_items)*
+            }
+
+            #[cfg(target_arch = "x86_64")]
+            mod avx2 {
+                use super::*;
+                #(#avx2_items)*
+            }
+
             #last_origin
 
             impl ::gpme::runtime::Model<#n, #m> for Model {
@@ -395,4 +425,21 @@ fn last_frame_origin(model: &Model, eq: &Equations) -> TokenStream {
         #[allow(unused_variables, clippy::all)]
         pub fn last_frame_origin(p: &Params, q: &[f64; N], qd: &[f64; N], out: &mut ::gpme::runtime::PointKinematics<N>) { #b }
     }
+}
+
+/// The argument names of a generated function's signature `(name: type, ...) -> ...`: the
+/// identifiers followed by a lone `:` at the top level of its first group.
+fn argument_names(sig: &TokenStream) -> Vec<proc_macro2::Ident> {
+    use proc_macro2::{Spacing, TokenTree};
+    let Some(TokenTree::Group(g)) = sig.clone().into_iter().next() else { return Vec::new() };
+    let tokens: Vec<TokenTree> = g.stream().into_iter().collect();
+    let mut names = Vec::new();
+    for (i, t) in tokens.iter().enumerate() {
+        let after_comma = i == 0 || matches!(&tokens[i - 1], TokenTree::Punct(p) if p.as_char() == ',');
+        let colon_next = matches!(tokens.get(i + 1), Some(TokenTree::Punct(p)) if p.as_char() == ':' && p.spacing() == Spacing::Alone);
+        if let (TokenTree::Ident(name), true, true) = (t, after_comma, colon_next) {
+            names.push(name.clone());
+        }
+    }
+    names
 }
