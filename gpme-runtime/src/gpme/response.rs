@@ -52,24 +52,23 @@ impl<const N: usize, const M: usize> Gpme<'_, N, M> {
         let n = N.saturating_sub(M);
         let (p, FixedSplit { independent, dependent }) = (self.projected, &self.split);
         let mut b = [[0.0; N]; N];
-        // Column k of T' is e_r at the independent coordinate i_r and row l of D at the
-        // dependent coordinate k_l; L^-1 of each.
-        for k in 0..N {
-            let mut col = [0.0; N];
-            for r in 0..n {
-                if independent[r] == k {
-                    col[r] = 1.0;
-                }
-            }
-            for l in 0..M {
-                if dependent[l] == k {
-                    col[..n].copy_from_slice(&p.d[l][..n]);
-                }
-            }
+        // Column k of B is L^-1 of column k of T': e_r at the independent coordinate i_r, row l
+        // of D at the dependent coordinate k_l.
+        let mut put = |k: usize, mut col: [f64; N]| {
             self.reduced.forward_first(&mut col, n);
             for r in 0..n {
                 b[r][k] = col[r];
             }
+        };
+        for r in 0..n {
+            let mut col = [0.0; N];
+            col[r] = 1.0;
+            put(independent[r], col);
+        }
+        for l in 0..M {
+            let mut col = [0.0; N];
+            col[..n].copy_from_slice(&p.d[l][..n]);
+            put(dependent[l], col);
         }
         Response { qdd: self.solve_with(f, bias), b, inv_pivot: *self.reduced.inverse_pivots() }
     }

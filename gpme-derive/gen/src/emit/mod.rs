@@ -152,7 +152,7 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
         let args = argument_names(&sig);
         // One body, compiled twice: for the x86-64 baseline and, chosen at run time, for AVX2,
         // whose three-operand instructions drop the baseline's register copies (without FMA,
-        // so that both compute the same bits: `tests/cpu_versions.rs`).
+        // so that both compute the same bits: `tests/dynamics_checks.rs`).
         fn_items.push(quote! {
             #[doc = #doc]
             #[inline]

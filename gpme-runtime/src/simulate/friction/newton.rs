@@ -2,9 +2,9 @@
 //!
 //! Eq. (8) is linear in `f_n` (`friction_j = -mu_j lever_j f_n_j`), a solve of eq. (12) is
 //! affine in the forces (`qdd = qdd_0 + B' P^-1 B friction`, [`Response`]) and the joint forces are
-//! affine in `qdd`; so the reactions are `r_j = a_j + P_j y` with `y = V f_n` in the `N - M`
+//! affine in `qdd`; so the reactions are `r_j = a_j + F_j y` with `y = V f_n` in the `N - M`
 //! independent directions, and the fixed point is `f_n = |r(f_n)|`, joint by joint. An
-//! evaluation of that map costs no solve. Its Jacobian `U V` (`U_j = r_j' P_j / |r_j|`) has rank
+//! evaluation of that map costs no solve. Its Jacobian `U V` (`U_j = r_j' F_j / |r_j|`) has rank
 //! `N - M`, so the Newton step `(I - U V) d = |r| - f_n` is solved through the `N - M`-square
 //! `I - V U` (Woodbury). From the warm start the first change is 3e-7 to 9e-5 at the median of
 //! an RK4 stage, up to 2e-3 in fast transients of the bristle state (BENCHMARKS.md),
@@ -43,13 +43,14 @@ pub(super) fn resolve<const N: usize, const M: usize>(
             v[r][j] = response.inv_pivot[r] * response.b[r][j] * per_normal;
         }
     }
-    // The joint forces' x and y rows over the independent directions: r_j = a_j + P_j y.
-    let (mut a, mut p) = ([[0.0; 2]; N], [[[0.0; N]; 2]; N]);
+    // The joint forces' x and y rows over the independent directions, F_j = F1_j B':
+    // r_j = a_j + F_j y.
+    let (mut a, mut fb) = ([[0.0; 2]; N], [[[0.0; N]; 2]; N]);
     for j in 0..N {
         for c in 0..2 {
             a[j][c] = map.f0[j][c] + dot(&map.f1[j][c], &response.qdd);
             for r in 0..n {
-                p[j][c][r] = dot(&map.f1[j][c], &response.b[r]);
+                fb[j][c][r] = dot(&map.f1[j][c], &response.b[r]);
             }
         }
     }
@@ -66,7 +67,7 @@ pub(super) fn resolve<const N: usize, const M: usize>(
             for c in 0..2 {
                 let mut x = a[j][c];
                 for r in 0..n {
-                    x += p[j][c][r] * y[r];
+                    x += fb[j][c][r] * y[r];
                 }
                 reaction[j][c] = x;
             }
@@ -96,7 +97,7 @@ pub(super) fn resolve<const N: usize, const M: usize>(
             if f_new[j] > 0.0 {
                 let inv = 1.0 / f_new[j];
                 for r in 0..n {
-                    u[j][r] = (reaction[j][0] * p[j][0][r] + reaction[j][1] * p[j][1][r]) * inv;
+                    u[j][r] = (reaction[j][0] * fb[j][0][r] + reaction[j][1] * fb[j][1][r]) * inv;
                 }
             }
         }
