@@ -341,6 +341,39 @@ fn newton_and_the_fixed_point_find_the_same_friction() {
     assert!(5 * iterations.0 < 3 * iterations.1, "{iterations:?}");
 }
 
+/// A stage runs one of two copies, for the x86-64 baseline or, where the processor has it, for
+/// AVX2 (`Simulation::stage`): both compute the same bits at states of the paper's run, with and
+/// without friction, for each form and friction solver, in sequence (so that the warm starts the
+/// copies leave are compared too). Where the processor lacks AVX2 both sides are the baseline
+/// copy and the test can only pass.
+#[test]
+fn the_stages_avx2_copy_computes_the_baseline_copys_bits() {
+    eprintln!("AVX2 here: {}", gpme::runtime::cpu::avx2());
+    let model = paper_4link::Model::default();
+    let setup = paper_setup().unwrap();
+    let run = run_case(&model, &setup, setup.settings, true);
+    let states: Vec<_> =
+        run.recorder.samples.iter().step_by(20).map(|x| State { t: x.t, q: x.q, qd: x.qd, z: x.z }).collect();
+    for friction in [Some(setup.lugre), None] {
+        let problem = Problem { model: &model, drives: setup.drives, friction, extra: () };
+        for (form, friction_solver) in [
+            (Form::Projected, FrictionSolver::Newton),
+            (Form::Projected, FrictionSolver::FixedPoint),
+            (Form::Multipliers, FrictionSolver::Newton),
+        ] {
+            let settings = Settings { form, friction_solver, ..setup.settings };
+            let (mut chosen, mut baseline) = (Simulation::<4, 2>::new(settings), Simulation::<4, 2>::new(settings));
+            for s in &states {
+                let (a, b) = (chosen.stage(&problem, s).unwrap(), baseline.stage_baseline(&problem, s).unwrap());
+                assert_eq!(format!("{a:?}"), format!("{b:?}"), "stage at t = {}, {settings:?}", s.t);
+                let (a, b) = (chosen.evaluate(&problem, s).unwrap(), baseline.evaluate_baseline(&problem, s).unwrap());
+                assert_eq!(format!("{a:?}"), format!("{b:?}"), "evaluate at t = {}, {settings:?}", s.t);
+            }
+            assert_eq!(format!("{chosen:?}"), format!("{baseline:?}"));
+        }
+    }
+}
+
 gpme::gpme_model! {
     /// One slider with no gravity, for the damper regression.
     pub mod slider {

@@ -27,7 +27,7 @@ impl LuGre {
     /// `g(v)`: must stay positive, since it divides.
     pub fn stribeck(&self, v: f64) -> f64 {
         let r = v / self.stribeck_velocity;
-        self.mu_k + (self.mu_s - self.mu_k) * crate::math::exp(-r * r)
+        self.mu_k + (self.mu_s - self.mu_k) * gaussian(r)
     }
 
     /// `zdot` of eq. (6).
@@ -54,6 +54,23 @@ impl LuGre {
     }
 }
 
+/// `exp(-r^2)`, with the C library's exp only where it is not 0: beyond `|r| = 27.3` it
+/// underflows, and the C library then takes a slow path that sets `errno` (a joint moving 27
+/// Stribeck velocities fast does so at every stage). The same bits either way.
+#[inline]
+fn gaussian(r: f64) -> f64 {
+    let x = -r * r;
+    if x < UNDERFLOW {
+        0.0
+    } else {
+        crate::math::exp(x)
+    }
+}
+
+/// Below this, `exp` rounds to 0 (its least positive value, 2^-1074, is `exp(-744.44)`; half of it
+/// `exp(-745.13)`).
+const UNDERFLOW: f64 = -746.0;
+
 #[cfg(test)]
 mod tests {
     //! Against closed forms worked by hand, with Table 1's revolute data (note `mu_s < mu_k`
@@ -78,6 +95,16 @@ mod tests {
 
     fn close(a: f64, b: f64, tol: f64) -> bool {
         (a - b).abs() <= tol * (1.0 + b.abs())
+    }
+
+    /// The shortcut past the underflow returns what exp returns, on both sides of it (with the
+    /// cut at -700, it went red).
+    #[test]
+    fn the_gaussian_is_exp_bit_for_bit() {
+        for k in 0..400_000 {
+            let r = f64::from(k) * 1e-4;
+            assert_eq!(super::gaussian(r).to_bits(), crate::math::exp(-r * r).to_bits(), "r = {r}");
+        }
     }
 
     #[test]

@@ -32,7 +32,37 @@ struct Solved<const N: usize, const M: usize> {
 impl<const N: usize, const M: usize> Simulation<N, M> {
     /// The right-hand side at `s`: `qdd` from eq. (12) with friction resolved by fixed-point
     /// iteration on the normal forces, `zdot` from eq. (6).
+    // The one unsafe call of the runtime: into a copy compiled for a feature the processor has.
+    #[allow(unsafe_code)]
     pub fn evaluate<Mo: Model<N, M>, E: Forces<N>>(
+        &mut self,
+        p: &Problem<Mo, E, N>,
+        s: &State<N>,
+    ) -> Result<RightHandSide<N, M>, SimError<N>> {
+        #[cfg(target_arch = "x86_64")]
+        if crate::cpu::avx2() {
+            // SAFETY: the processor has AVX2.
+            return unsafe { self.evaluate_avx2(p, s) };
+        }
+        self.evaluate_baseline(p, s)
+    }
+
+    /// [`Simulation::evaluate`] compiled for AVX2 (see [`Simulation::stage_avx2`]).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn evaluate_avx2<Mo: Model<N, M>, E: Forces<N>>(
+        &mut self,
+        p: &Problem<Mo, E, N>,
+        s: &State<N>,
+    ) -> Result<RightHandSide<N, M>, SimError<N>> {
+        self.evaluate_baseline(p, s)
+    }
+
+    /// [`Simulation::evaluate`] for the x86-64 baseline, whatever the processor: public for the
+    /// test that both copies compute the same bits.
+    #[doc(hidden)]
+    #[inline(always)]
+    pub fn evaluate_baseline<Mo: Model<N, M>, E: Forces<N>>(
         &mut self,
         p: &Problem<Mo, E, N>,
         s: &State<N>,
@@ -52,7 +82,40 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
 
     /// What integration reads of [`Simulation::evaluate`] at `s`, computed the same way (the
     /// same statistics and warm start), without copying out the terms and forces.
+    // The one unsafe call of the runtime: into a copy compiled for a feature the processor has.
+    #[allow(unsafe_code)]
     pub fn stage<Mo: Model<N, M>, E: Forces<N>>(
+        &mut self,
+        p: &Problem<Mo, E, N>,
+        s: &State<N>,
+    ) -> Result<Stage<N>, SimError<N>> {
+        #[cfg(target_arch = "x86_64")]
+        if crate::cpu::avx2() {
+            // SAFETY: the processor has AVX2.
+            return unsafe { self.stage_avx2(p, s) };
+        }
+        self.stage_baseline(p, s)
+    }
+
+    /// [`Simulation::stage`] compiled for AVX2, as the generated functions are: the stage's
+    /// solves, friction loop and drives are inlined into it, so they are too. It enables no FMA,
+    /// and Rust does not reassociate floating point, so it computes the baseline copy's bits
+    /// (`tests/dynamics_checks.rs`).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn stage_avx2<Mo: Model<N, M>, E: Forces<N>>(
+        &mut self,
+        p: &Problem<Mo, E, N>,
+        s: &State<N>,
+    ) -> Result<Stage<N>, SimError<N>> {
+        self.stage_baseline(p, s)
+    }
+
+    /// [`Simulation::stage`] for the x86-64 baseline, whatever the processor: public for the
+    /// test that both copies compute the same bits.
+    #[doc(hidden)]
+    #[inline(always)]
+    pub fn stage_baseline<Mo: Model<N, M>, E: Forces<N>>(
         &mut self,
         p: &Problem<Mo, E, N>,
         s: &State<N>,
