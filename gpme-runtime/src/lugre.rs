@@ -25,12 +25,14 @@ pub struct LuGre {
 
 impl LuGre {
     /// `g(v)`: must stay positive, since it divides.
+    #[inline]
     pub fn stribeck(&self, v: f64) -> f64 {
         let r = v / self.stribeck_velocity;
         self.mu_k + (self.mu_s - self.mu_k) * gaussian(r)
     }
 
     /// `zdot` of eq. (6).
+    #[inline]
     pub fn zdot(&self, v: f64, z: f64) -> f64 {
         let sgn = if v > 0.0 {
             1.0
@@ -43,12 +45,14 @@ impl LuGre {
     }
 
     /// The friction coefficient `mu` of eq. (7), with `zdot` from eq. (6).
+    #[inline]
     pub fn coefficient(&self, v: f64, z: f64) -> (f64, f64) {
         let zd = self.zdot(v, z);
         (self.sigma0 * z + self.sigma1 * zd + self.sigma2 * v, zd)
     }
 
     /// The generalised friction force for a normal force `f_n` (eq. 8), opposing the motion.
+    #[inline]
     pub fn force(&self, mu: f64, normal_force: f64) -> f64 {
         -mu * normal_force * self.lever
     }

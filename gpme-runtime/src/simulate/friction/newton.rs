@@ -15,7 +15,7 @@
 use super::super::{finite, Settings};
 use super::{ForceMap, Resolved};
 use crate::gpme::{dot, Response};
-use crate::linalg::Lu;
+use crate::linalg::{Lu, PIVOT_TOLERANCE};
 use crate::lugre::LuGre;
 
 /// Evaluations Newton gets before the fixed-point loop takes over: converging, it needs two or
@@ -114,8 +114,9 @@ pub(super) fn resolve<const N: usize, const M: usize>(
                 w[r] += v[r][j] * (f_new[j] - normal[j]);
             }
         }
-        let Ok(lu) = Lu::new_partial(&s, n) else { return Err(evaluation) };
-        lu.solve_partial(&mut w, n);
+        if !solve_small(&s, &mut w, n) {
+            return Err(evaluation);
+        }
         // f_n + d = |r| + U z.
         for j in 0..N {
             let mut x = f_new[j];
@@ -126,4 +127,96 @@ pub(super) fn resolve<const N: usize, const M: usize>(
         }
     }
     Err(limit)
+}
+
+/// Solves `S w = b` in place for the leading `n`-by-`n` block (`n = N - M`, a constant once
+/// monomorphised, so the other branches fold away); `false` where `S` is singular. `S = I - V U`
+/// is close to the identity (friction is a small fraction of the forces), so for one or two
+/// independent coordinates, the usual, Cramer's rule is accurate and puts one division on the
+/// step's critical path where a pivoted LU puts two, after a pivot search.
+#[inline(always)]
+fn solve_small<const N: usize>(s: &[[f64; N]; N], b: &mut [f64; N], n: usize) -> bool {
+    match n {
+        1 => {
+            // As the LU's test: zero, NaN or infinite fails (a NaN fails the comparison).
+            let regular = s[0][0].abs() > 0.0 && s[0][0].is_finite();
+            if !regular {
+                return false;
+            }
+            b[0] /= s[0][0];
+            true
+        }
+        2 => {
+            let det = s[0][0] * s[1][1] - s[0][1] * s[1][0];
+            let scale = s[0][0].abs().max(s[0][1].abs()).max(s[1][0].abs()).max(s[1][1].abs());
+            // A NaN fails the comparison; an infinite entry makes both sides infinite (or NaN),
+            // which fails it too.
+            let regular = det.abs() > PIVOT_TOLERANCE * scale * scale;
+            if !regular {
+                return false;
+            }
+            let inv = 1.0 / det;
+            let (b0, b1) = (b[0], b[1]);
+            b[0] = (s[1][1] * b0 - s[0][1] * b1) * inv;
+            b[1] = (s[0][0] * b1 - s[1][0] * b0) * inv;
+            true
+        }
+        _ => match Lu::new_partial(s, n) {
+            Ok(lu) => {
+                lu.solve_partial(b, n);
+                true
+            }
+            Err(_) => false,
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::solve_small;
+    use crate::linalg::Lu;
+
+    /// Cramer's rule for one and two coordinates solves what the pivoted LU solves, and refuses
+    /// what it refuses.
+    #[test]
+    fn small_solves_agree_with_the_lu() {
+        let mut seed = 0x9e3779b97f4a7c15u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for n in 1..=3 {
+            for _ in 0..1000 {
+                let mut s = [[0.0; 3]; 3];
+                for r in 0..n {
+                    for c in 0..n {
+                        s[r][c] = f64::from(u8::from(r == c)) + 0.3 * next();
+                    }
+                }
+                let b = [next(), next(), next()];
+                let (mut x, mut y) = (b, b);
+                assert!(solve_small(&s, &mut x, n));
+                Lu::new_partial(&s, n).unwrap().solve_partial(&mut y, n);
+                for r in 0..n {
+                    assert!((x[r] - y[r]).abs() < 1e-13, "n = {n}: {x:?} vs {y:?}");
+                }
+                assert_eq!(x[n..], b[n..]);
+            }
+        }
+        let singular = [[1.0, 2.0, 0.0], [0.5, 1.0, 0.0], [0.0; 3]];
+        for n in 1..=2 {
+            let mut s = singular;
+            if n == 1 {
+                s[0][0] = 0.0;
+            }
+            assert!(!solve_small(&s, &mut [1.0; 3], n));
+            assert!(Lu::new_partial(&s, n).is_err());
+        }
+        assert!(!solve_small(&[[f64::INFINITY, 0.0], [0.0, 1.0]], &mut [1.0; 2], 2));
+        for x in [f64::NAN, f64::INFINITY] {
+            assert!(!solve_small(&[[x]], &mut [1.0], 1));
+        }
+    }
 }
