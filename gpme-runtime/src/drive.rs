@@ -49,7 +49,16 @@ impl Profile {
             }
             Profile::Ramp { from, to, t0, t1 } => from + (to - from) * unit(t, t0, t1),
             Profile::CosineRamp { from, to, t0, t1 } => {
-                from + (to - from) * (1.0 - crate::math::cos(PI * unit(t, t0, t1))) / 2.0
+                // Outside the ramp the cosine is of 0 or pi, whose values are 1 and -1 exactly:
+                // no call (a stage evaluates each drive, long after its ramp), the same bits.
+                let cos = if t <= t0 {
+                    1.0
+                } else if t >= t1 {
+                    -1.0
+                } else {
+                    crate::math::cos(PI * unit(t, t0, t1))
+                };
+                from + (to - from) * (1.0 - cos) / 2.0
             }
         }
     }
@@ -104,5 +113,24 @@ impl<const N: usize> Forces<N> for () {
 impl<const N: usize, F: Fn(f64, &[f64; N], &[f64; N], &mut [f64; N])> Forces<N> for F {
     fn add(&self, t: f64, q: &[f64; N], qd: &[f64; N], out: &mut [f64; N]) {
         self(t, q, qd, out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Profile, PI};
+
+    /// The cosine ramp without its call outside the ramp is the formula with it, bit for bit
+    /// (with `to` returned after the ramp it went red: `0.7 + (0.1 - 0.7)` is not `0.1`).
+    #[test]
+    fn the_cosine_ramp_is_its_formula_everywhere() {
+        let (from, to, t0, t1) = (0.7, 0.1, 0.25, 0.5);
+        let ramp = Profile::CosineRamp { from, to, t0, t1 };
+        for k in 0..=1000 {
+            let t = f64::from(k) * 1e-3;
+            let u = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
+            let formula = from + (to - from) * (1.0 - crate::math::cos(PI * u)) / 2.0;
+            assert_eq!(ramp.value(t).to_bits(), formula.to_bits(), "t = {t}");
+        }
     }
 }
