@@ -43,7 +43,7 @@ impl<const N: usize> Lu<N> {
                 scale = scale.max(x.abs());
             }
         }
-        // NaN entries make `scale` NaN, which fails this test too.
+        // (`f64::max` skips a NaN: a NaN entry reaches a pivot, whose test below refuses it.)
         if scale.is_nan() || scale <= 0.0 || !scale.is_finite() {
             return Err(Singular { column: 0 });
         }

@@ -32,7 +32,8 @@ struct Solved<const N: usize, const M: usize> {
 impl<const N: usize, const M: usize> Simulation<N, M> {
     /// The right-hand side at `s`: `qdd` from eq. (12) with friction resolved by fixed-point
     /// iteration on the normal forces, `zdot` from eq. (6).
-    // The one unsafe call of the runtime: into a copy compiled for a feature the processor has.
+    // One of the runtime's two unsafe calls (the other is `stage`'s): into a copy compiled for a
+    // feature the processor has.
     #[allow(unsafe_code)]
     pub fn evaluate<Mo: Model<N, M>, E: Forces<N>>(
         &mut self,
@@ -82,7 +83,8 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
 
     /// What integration reads of [`Simulation::evaluate`] at `s`, computed the same way (the
     /// same statistics and warm start), without copying out the terms and forces.
-    // The one unsafe call of the runtime: into a copy compiled for a feature the processor has.
+    // One of the runtime's two unsafe calls (the other is `evaluate`'s): into a copy compiled
+    // for a feature the processor has.
     #[allow(unsafe_code)]
     pub fn stage<Mo: Model<N, M>, E: Forces<N>>(
         &mut self,
@@ -100,7 +102,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
     /// [`Simulation::stage`] compiled for AVX2, as the generated functions are: the stage's
     /// solves, friction loop and drives are inlined into it, so they are too. It enables no FMA,
     /// and Rust does not reassociate floating point, so it computes the baseline copy's bits
-    /// (`tests/dynamics_checks.rs`).
+    /// (`tests/reference_dynamics.rs`).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn stage_avx2<Mo: Model<N, M>, E: Forces<N>>(

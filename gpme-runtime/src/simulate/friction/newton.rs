@@ -130,7 +130,8 @@ pub(super) fn resolve<const N: usize, const M: usize>(
 }
 
 /// Solves `S w = b` in place for the leading `n`-by-`n` block (`n = N - M`, a constant once
-/// monomorphised, so the other branches fold away); `false` where `S` is singular. `S = I - V U`
+/// monomorphised, so the other branches fold away); `false` where `S` is singular by the LU's
+/// tests ([`Lu::new_partial`]). `S = I - V U`
 /// is close to the identity (friction is a small fraction of the forces), so for one or two
 /// independent coordinates, the usual, Cramer's rule is accurate and puts one division on the
 /// step's critical path where a pivoted LU puts two, after a pivot search.
@@ -149,9 +150,15 @@ fn solve_small<const N: usize>(s: &[[f64; N]; N], b: &mut [f64; N], n: usize) ->
         2 => {
             let det = s[0][0] * s[1][1] - s[0][1] * s[1][0];
             let scale = s[0][0].abs().max(s[0][1].abs()).max(s[1][0].abs()).max(s[1][1].abs());
-            // A NaN fails the comparison; an infinite entry makes both sides infinite (or NaN),
-            // which fails it too.
-            let regular = det.abs() > PIVOT_TOLERANCE * scale * scale;
+            // The LU's tests on its pivots: the first is the larger entry of column 0, the second
+            // `det / first` (up to rounding), each above the tolerance times the largest entry.
+            // Any NaN makes `det` NaN; a `det` that overflows is refused too, where the LU would
+            // go on (entries near 1e155: never near the identity).
+            let first = s[0][0].abs().max(s[1][0].abs());
+            let regular = scale.is_finite()
+                && first > PIVOT_TOLERANCE * scale
+                && det.is_finite()
+                && det.abs() > PIVOT_TOLERANCE * scale * first;
             if !regular {
                 return false;
             }
@@ -215,6 +222,20 @@ mod tests {
             assert!(Lu::new_partial(&s, n).is_err());
         }
         assert!(!solve_small(&[[f64::INFINITY, 0.0], [0.0, 1.0]], &mut [1.0; 2], 2));
+        assert!(!solve_small(&[[1.0, f64::NAN], [0.0, 1.0]], &mut [1.0; 2], 2));
+        // Where a pivot is small, not the determinant alone: the LU's decisions.
+        let edges = [[[1e-6, 1.0], [0.0, 1e-6]], [[1e-12, 1.0], [-1e-12, 1.0]], [[1e-9, 1.0], [1e-9, 1.0 + 1e-20]]];
+        for s in edges {
+            assert_eq!(solve_small(&s, &mut [1.0; 2], 2), Lu::new_partial(&s, 2).is_ok(), "{s:?}");
+        }
+        // Nearly singular both ways: `a b'` plus `e` times noise, the second pivot about `e`.
+        for e in [1e-10, 1e-14] {
+            for _ in 0..1000 {
+                let (a, b) = ([next(), next()], [next(), next()]);
+                let s: [[f64; 2]; 2] = core::array::from_fn(|r| core::array::from_fn(|c| a[r] * b[c] + e * next()));
+                assert_eq!(solve_small(&s, &mut [1.0; 2], 2), Lu::new_partial(&s, 2).is_ok(), "{s:?}");
+            }
+        }
         for x in [f64::NAN, f64::INFINITY] {
             assert!(!solve_small(&[[x]], &mut [1.0], 1));
         }
