@@ -30,8 +30,9 @@ struct Solved<const N: usize, const M: usize> {
 }
 
 impl<const N: usize, const M: usize> Simulation<N, M> {
-    /// The right-hand side at `s`: `qdd` from eq. (12) with friction resolved by fixed-point
-    /// iteration on the normal forces, `zdot` from eq. (6).
+    /// The right-hand side at `s`: `qdd` from eq. (12) with friction resolved by the friction
+    /// loop on the normal forces (Newton's method or the fixed point, [`super::FrictionSolver`]),
+    /// `zdot` from eq. (6).
     // One of the runtime's two unsafe calls (the other is `stage`'s): into a copy compiled for a
     // feature the processor has.
     #[allow(unsafe_code)]

@@ -131,10 +131,10 @@ pub(super) fn resolve<const N: usize, const M: usize>(
 
 /// Solves `S w = b` in place for the leading `n`-by-`n` block (`n = N - M`, a constant once
 /// monomorphised, so the other branches fold away); `false` where `S` is singular by the LU's
-/// tests ([`Lu::new_partial`]). `S = I - V U`
-/// is close to the identity (friction is a small fraction of the forces), so for one or two
-/// independent coordinates, the usual, Cramer's rule is accurate and puts one division on the
-/// step's critical path where a pivoted LU puts two, after a pivot search.
+/// tests ([`Lu::new_partial`]). `S = I - V U` is close to the identity (friction is a small
+/// fraction of the forces), so for one or two independent coordinates, the usual, Cramer's rule
+/// is accurate and puts one division on the step's critical path where a pivoted LU puts two,
+/// after a pivot search.
 #[inline(always)]
 fn solve_small<const N: usize>(s: &[[f64; N]; N], b: &mut [f64; N], n: usize) -> bool {
     match n {
