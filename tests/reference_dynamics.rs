@@ -343,8 +343,9 @@ fn newton_and_the_fixed_point_find_the_same_friction() {
 
 /// A stage runs one of two copies, for the x86-64 baseline or, where the processor has it, for
 /// AVX2 (`Simulation::stage`): both compute the same bits at states of the paper's run, with and
-/// without friction, for each form and friction solver, in sequence (so that the warm starts the
-/// copies leave are compared too). Where the processor lacks AVX2 both sides are the baseline
+/// without friction, for the projected form with each friction solver and for the multiplier
+/// form (whose friction loop is always the fixed point), in sequence (so that the warm starts
+/// the copies leave are compared too). Where the processor lacks AVX2 both sides are the baseline
 /// copy and the test can only pass.
 #[test]
 fn the_stages_avx2_copy_computes_the_baseline_copys_bits() {
