@@ -16,7 +16,7 @@ use super::{finite, Form, FrictionSolver, Problem, SimError, Simulation, Stabili
 use crate::drive::Forces;
 use crate::gpme::{self, Gpme, GpmeError};
 use crate::state::{RightHandSide, Stage, State};
-use crate::Model;
+use crate::{LuGre, Model};
 
 /// A right-hand side but for the terms, which the workspace holds.
 struct Solved<const N: usize, const M: usize> {
@@ -69,7 +69,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         p: &Problem<Mo, E, N>,
         s: &State<N>,
     ) -> Result<RightHandSide<N, M>, SimError<N>> {
-        let r = self.solve(p, s)?;
+        let r = self.solve(p, s, p.friction.as_ref())?;
         Ok(RightHandSide {
             terms: self.terms,
             qdd: r.qdd,
@@ -101,8 +101,9 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
     }
 
     /// [`Simulation::stage`] compiled for AVX2, as the generated functions are: the stage's
-    /// solves, friction loop and drives are inlined into it, so they are too. It enables no FMA,
-    /// and Rust does not reassociate floating point, so it computes the baseline copy's bits
+    /// solves, friction loop and drives are inlined into its two halves
+    /// ([`Simulation::stage_apart`]), so they are too. It enables no FMA, and Rust does not
+    /// reassociate floating point, so it computes the baseline copy's bits
     /// (`tests/reference_dynamics.rs`).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
@@ -111,7 +112,22 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         p: &Problem<Mo, E, N>,
         s: &State<N>,
     ) -> Result<Stage<N>, SimError<N>> {
-        self.stage_baseline(p, s)
+        match p.friction.is_some() {
+            true => self.stage_apart_avx2::<true, _, _>(p, s),
+            false => self.stage_apart_avx2::<false, _, _>(p, s),
+        }
+    }
+
+    /// [`Simulation::stage_apart`] compiled for AVX2, once with friction and once without.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[inline(never)]
+    fn stage_apart_avx2<const FRICTION: bool, Mo: Model<N, M>, E: Forces<N>>(
+        &mut self,
+        p: &Problem<Mo, E, N>,
+        s: &State<N>,
+    ) -> Result<Stage<N>, SimError<N>> {
+        self.stage_apart::<FRICTION, Mo, E>(p, s)
     }
 
     /// [`Simulation::stage`] for the x86-64 baseline, whatever the processor: public for the
@@ -123,17 +139,48 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         p: &Problem<Mo, E, N>,
         s: &State<N>,
     ) -> Result<Stage<N>, SimError<N>> {
-        let r = self.solve(p, s)?;
+        match p.friction.is_some() {
+            true => self.stage_apart_baseline::<true, _, _>(p, s),
+            false => self.stage_apart_baseline::<false, _, _>(p, s),
+        }
+    }
+
+    /// [`Simulation::stage_apart`] for the baseline, once with friction and once without.
+    #[inline(never)]
+    fn stage_apart_baseline<const FRICTION: bool, Mo: Model<N, M>, E: Forces<N>>(
+        &mut self,
+        p: &Problem<Mo, E, N>,
+        s: &State<N>,
+    ) -> Result<Stage<N>, SimError<N>> {
+        self.stage_apart::<FRICTION, Mo, E>(p, s)
+    }
+
+    /// A stage with friction (`FRICTION`, where the problem has it) or without, each copy
+    /// compiled as a function of its own: the frictionless stage is then laid out and
+    /// register-allocated for itself, not as the short branch of the friction stage (the
+    /// Puma's stage 290 -> 274 ns, BENCHMARKS.md).
+    #[inline(always)]
+    fn stage_apart<const FRICTION: bool, Mo: Model<N, M>, E: Forces<N>>(
+        &mut self,
+        p: &Problem<Mo, E, N>,
+        s: &State<N>,
+    ) -> Result<Stage<N>, SimError<N>> {
+        let friction = match FRICTION {
+            true => p.friction.as_ref(),
+            false => None,
+        };
+        let r = self.solve(p, s, friction)?;
         Ok(Stage { qdd: r.qdd, zdot: r.zdot, normal_force: r.normal_force })
     }
 
     /// Inlined into both callers, so that what [`Simulation::stage`] does not return is not
-    /// stored.
+    /// stored. `friction` is the problem's, or `None` for a copy compiled without it.
     #[inline(always)]
     fn solve<Mo: Model<N, M>, E: Forces<N>>(
         &mut self,
         p: &Problem<Mo, E, N>,
         s: &State<N>,
+        friction: Option<&[LuGre; N]>,
     ) -> Result<Solved<N, M>, SimError<N>> {
         let model = p.model;
         let singular = |reason| SimError::Singular { t: s.t, stage_t: s.t, reason, last: *s };
@@ -145,7 +192,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         // One pass gives the terms, the projection of eq. (12) where the model computes it, and
         // (the friction loop needs it at this state too) the joint-force map.
         let (terms, projected, map) = (&mut self.terms, &mut self.projected, &mut self.map);
-        let (lugre_and_map, have_projection) = match &p.friction {
+        let (lugre_and_map, have_projection) = match friction {
             Some(lugre) => {
                 let have = projected_form
                     && model.projected_terms_and_joint_force_map(
