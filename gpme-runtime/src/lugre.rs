@@ -67,8 +67,17 @@ fn gaussian(r: f64) -> f64 {
     if x < UNDERFLOW {
         0.0
     } else {
-        crate::math::exp(x)
+        exp_not_hoisted(x)
     }
+}
+
+/// `exp` behind a call the optimiser may not move above the test in [`gaussian`]. `exp` itself is
+/// an intrinsic it may compute speculatively, and it did: the stage's loop over the joints was
+/// compiled without the branch, calling `exp(-1037)` and its slow path at every stage
+/// (BENCHMARKS.md). A call of an ordinary function is never speculated.
+#[inline(never)]
+fn exp_not_hoisted(x: f64) -> f64 {
+    crate::math::exp(x)
 }
 
 /// Below this, `exp` rounds to 0 (its least positive value, 2^-1074, is `exp(-744.44)`; half of it
