@@ -14,9 +14,9 @@ use super::friction;
 use super::stabilize::baumgarte_bias;
 use super::{finite, Form, FrictionSolver, Problem, SimError, Simulation, Stabilization};
 use crate::drive::Forces;
-use crate::gpme::{self, Gpme, GpmeError};
+use crate::gpme::{self, Bias, Gpme, GpmeError};
 use crate::state::{RightHandSide, Stage, State};
-use crate::{LuGre, Model};
+use crate::{LuGre, Model, Terms};
 
 /// A right-hand side but for the terms, which the workspace holds.
 struct Solved<const N: usize, const M: usize> {
@@ -69,7 +69,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         p: &Problem<Mo, E, N>,
         s: &State<N>,
     ) -> Result<RightHandSide<N, M>, SimError<N>> {
-        let r = self.solve(p, s, p.friction.as_ref())?;
+        let r = self.solve::<true, Mo, E>(p, s, p.friction.as_ref())?;
         Ok(RightHandSide {
             terms: self.terms,
             qdd: r.qdd,
@@ -169,14 +169,15 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             true => p.friction.as_ref(),
             false => None,
         };
-        let r = self.solve(p, s, friction)?;
+        let r = self.solve::<FRICTION, Mo, E>(p, s, friction)?;
         Ok(Stage { qdd: r.qdd, zdot: r.zdot, normal_force: r.normal_force })
     }
 
     /// Inlined into both callers, so that what [`Simulation::stage`] does not return is not
-    /// stored. `friction` is the problem's, or `None` for a copy compiled without it.
+    /// stored. `friction` is the problem's, or `None` for a copy compiled without it
+    /// (`FRICTION` false).
     #[inline(always)]
-    fn solve<Mo: Model<N, M>, E: Forces<N>>(
+    fn solve<const FRICTION: bool, Mo: Model<N, M>, E: Forces<N>>(
         &mut self,
         p: &Problem<Mo, E, N>,
         s: &State<N>,
@@ -242,21 +243,19 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         };
         // The bias is the same for every solve of this stage: its part is computed once.
         let projected = gpme_sys.as_ref().map(|g| (g, g.bias(&bias)));
-        let forces = |friction: &[f64; N]| {
-            let mut f = [0.0; N];
-            for j in 0..N {
-                f[j] = applied[j] + friction[j] - terms.coriolis[j] - terms.gravity[j];
-            }
-            f
-        };
+        // Closures for the friction loop. The copy without friction calls the functions
+        // directly: a closure is one function for every copy of the stage, and it was compiled
+        // apart, for the baseline, and called (BENCHMARKS.md).
+        let forces = |friction: &[f64; N]| generalised_forces(terms, &applied, friction);
         let solve = |friction: &[f64; N]| -> Result<[f64; N], SimError<N>> {
-            let f = forces(friction);
-            match &projected {
-                Some((g, prepared)) => Ok(g.solve_with(&f, prepared)),
-                None => gpme::multiplier_form(terms, &f, &bias).map(|(qdd, _)| qdd).map_err(singular),
-            }
+            solve_for(&projected, terms, &bias, &forces(friction)).map_err(singular)
         };
         let (qdd, friction, normal, iterations, fell_back) = match &lugre_and_map {
+            None if !FRICTION => {
+                let f = generalised_forces(terms, &applied, &[0.0; N]);
+                (solve_for(&projected, terms, &bias, &f).map_err(singular)?, [0.0; N], self.warm_normal_force, 0, false)
+            }
+            // A copy with friction on a problem without: `evaluate`'s, for a recorded sample.
             None => (solve(&[0.0; N])?, [0.0; N], self.warm_normal_force, 0, false),
             Some((fr, map)) => {
                 let response = match (&projected, self.settings.friction_solver) {
@@ -277,5 +276,34 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         self.friction_iterations += iterations;
         self.friction_fallbacks += usize::from(fell_back);
         Ok(Solved { qdd, zdot, friction, normal_force: normal, applied, bias, iterations })
+    }
+}
+
+/// `Q - h - g` with friction forces added: the right-hand side of eq. (12).
+#[inline(always)]
+fn generalised_forces<const N: usize, const M: usize>(
+    terms: &Terms<N, M>,
+    applied: &[f64; N],
+    friction: &[f64; N],
+) -> [f64; N] {
+    let mut f = [0.0; N];
+    for j in 0..N {
+        f[j] = applied[j] + friction[j] - terms.coriolis[j] - terms.gravity[j];
+    }
+    f
+}
+
+/// `qdd` for forces `f`: eq. (12) projected, with the stage's factorisation and prepared bias,
+/// or in the multiplier form.
+#[inline(always)]
+fn solve_for<const N: usize, const M: usize>(
+    projected: &Option<(&Gpme<'_, N, M>, Bias<N, M>)>,
+    terms: &Terms<N, M>,
+    bias: &[f64; M],
+    f: &[f64; N],
+) -> Result<[f64; N], GpmeError> {
+    match projected {
+        Some((g, prepared)) => Ok(g.solve_with(f, prepared)),
+        None => gpme::multiplier_form(terms, f, bias).map(|(qdd, _)| qdd),
     }
 }
