@@ -202,28 +202,32 @@ fn a_recorder_that_wants_no_samples_gets_none_and_the_same_run() {
     assert_eq!(with, without);
 }
 
-/// What an RK4 stage computes (`Simulation::stage`) is what `evaluate` computes, bit for bit,
-/// with the same statistics and the same warm start left for the next stage.
+/// What an RK4 stage computes (`Simulation::stage`) is what `evaluate` computes, bit for bit (the
+/// sign of a zero included), with the same statistics and the same warm start left for the next
+/// stage: with friction, and without, where `stage` runs a copy of its own and `evaluate` the
+/// friction copy's frictionless arm.
 #[test]
 fn a_stage_is_the_integrated_part_of_the_right_hand_side() {
     let setup = paper_setup().unwrap();
     let model = paper_4link::Model::default();
-    let problem = Problem { model: &model, drives: setup.drives, friction: Some(setup.lugre), extra: () };
-    let settings = Settings { t_end: 0.01, ..setup.settings };
-    let mut rec = VecRecorder::default();
-    Simulation::<4, 2>::new(settings).run(&problem, setup.initial, &mut rec).unwrap();
-    let (mut lean, mut full) = (Simulation::<4, 2>::new(settings), Simulation::<4, 2>::new(settings));
-    for x in &rec.samples {
-        let s = State { t: x.t, q: x.q, qd: x.qd, z: x.z };
-        let a = lean.stage(&problem, &s).unwrap();
-        let b = full.evaluate(&problem, &s).unwrap();
-        assert_eq!(a, b.stage(), "at t = {}", s.t);
+    for friction in [Some(setup.lugre), None] {
+        let problem = Problem { model: &model, drives: setup.drives, friction, extra: () };
+        let settings = Settings { t_end: 0.01, ..setup.settings };
+        let mut rec = VecRecorder::default();
+        Simulation::<4, 2>::new(settings).run(&problem, setup.initial, &mut rec).unwrap();
+        let (mut lean, mut full) = (Simulation::<4, 2>::new(settings), Simulation::<4, 2>::new(settings));
+        for x in &rec.samples {
+            let s = State { t: x.t, q: x.q, qd: x.qd, z: x.z };
+            let a = lean.stage(&problem, &s).unwrap();
+            let b = full.evaluate(&problem, &s).unwrap();
+            assert_eq!(format!("{a:?}"), format!("{:?}", b.stage()), "at t = {}, friction {}", s.t, friction.is_some());
+        }
+        assert_eq!(lean.friction_iterations > 0, friction.is_some());
+        assert_eq!(
+            (lean.stages, lean.friction_iterations, lean.max_friction_iterations),
+            (full.stages, full.friction_iterations, full.max_friction_iterations)
+        );
     }
-    assert!(lean.friction_iterations > 0);
-    assert_eq!(
-        (lean.stages, lean.friction_iterations, lean.max_friction_iterations),
-        (full.stages, full.friction_iterations, full.max_friction_iterations)
-    );
 }
 
 /// A generated model's `split()` (a constant in the expansion, which `gpme-gen`'s

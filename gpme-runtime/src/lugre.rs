@@ -71,10 +71,11 @@ fn gaussian(r: f64) -> f64 {
     }
 }
 
-/// `exp` behind a call the optimiser may not move above the test in [`gaussian`]. `exp` itself is
-/// an intrinsic it may compute speculatively, and it did: the stage's loop over the joints was
-/// compiled without the branch, calling `exp(-1037)` and its slow path at every stage
-/// (BENCHMARKS.md). A call of an ordinary function is never speculated.
+/// `exp` behind a call the optimiser may not move above the test in [`gaussian`]. Under `std`,
+/// `exp` is an intrinsic that LLVM marks speculatable, and it was speculated: the stage's loop
+/// over the joints was compiled without the branch, calling `exp(-1037)` and its slow path at
+/// every stage (BENCHMARKS.md). LLVM speculates a call only to a function marked speculatable,
+/// which it does not infer for one it compiles, so this call stays behind the test.
 #[inline(never)]
 fn exp_not_hoisted(x: f64) -> f64 {
     crate::math::exp(x)

@@ -101,10 +101,10 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
     }
 
     /// [`Simulation::stage`] compiled for AVX2, as the generated functions are: the stage's
-    /// solves, friction loop and drives are inlined into its two halves
-    /// ([`Simulation::stage_apart`]), so they are too. It enables no FMA, and Rust does not
-    /// reassociate floating point, so it computes the baseline copy's bits
-    /// (`tests/reference_dynamics.rs`).
+    /// solves, Newton's friction loop and the drives are inlined into its two halves
+    /// ([`Simulation::stage_apart`]), so they are too (the fixed-point loop's solve, a closure,
+    /// may be compiled apart, for the baseline). It enables no FMA, and Rust does not reassociate
+    /// floating point, so it computes the baseline copy's bits (`tests/reference_dynamics.rs`).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn stage_avx2<Mo: Model<N, M>, E: Forces<N>>(
@@ -244,8 +244,9 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         // The bias is the same for every solve of this stage: its part is computed once.
         let projected = gpme_sys.as_ref().map(|g| (g, g.bias(&bias)));
         // Closures for the friction loop. The copy without friction calls the functions
-        // directly: a closure is one function for every copy of the stage, and it was compiled
-        // apart, for the baseline, and called (BENCHMARKS.md).
+        // directly: a closure is one function per instance of `solve`, shared by the AVX2 and the
+        // baseline copies that inline `solve`, so it was compiled apart, for the baseline (`solve`
+        // has no target feature), and called (BENCHMARKS.md).
         let forces = |friction: &[f64; N]| generalised_forces(terms, &applied, friction);
         let solve = |friction: &[f64; N]| -> Result<[f64; N], SimError<N>> {
             solve_for(&projected, terms, &bias, &forces(friction)).map_err(singular)
