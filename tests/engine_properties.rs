@@ -3,7 +3,7 @@
 use gpme_gen::diff::Differ;
 use gpme_gen::expr::{eval, Arena, Func, Id, SymKind};
 use gpme_gen::num::Num;
-use gpme_gen::schedule::Program;
+use gpme_gen::schedule::{factor_roots, Program};
 use gpme_runtime::numeric::{Chain, Joint, NumericModel};
 use gpme_runtime::{Convention, JointKind};
 use gpme_tests::{rel_diff, Rng};
@@ -69,6 +69,16 @@ fn simplification_and_schedule_preserve_values() {
         let d = rel_diff(&[direct, direct_f], &built);
         assert!(d < 1e-12, "case {case}: simplified value {built:?} vs direct {direct}, {direct_f}");
         assert!(rel_diff(&built, &scheduled) < 1e-13, "case {case}: schedule {scheduled:?} vs {built:?}");
+        // Factored, both ways, and the program the emitter keeps (which names its pairs past
+        // the arena as factoring left it).
+        for own_terms_only in [false, true] {
+            let roots = factor_roots(&mut a, &[e, f], own_terms_only);
+            let factored = eval(&a, &roots, &bind(x)).unwrap();
+            assert!(rel_diff(&built, &factored) < 1e-12, "case {case}: factored {factored:?} vs {built:?}");
+        }
+        let (program, _) = Program::cheapest(&mut a, &[e, f]);
+        let kept = program.eval(&a, &bind(x)).unwrap();
+        assert!(rel_diff(&built, &kept) < 1e-12, "case {case}: the cheapest program {kept:?} vs {built:?}");
     }
 }
 

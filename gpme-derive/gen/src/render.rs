@@ -50,7 +50,7 @@ impl Program {
     }
 
     fn text_operand(&self, a: &Arena, id: Id, tex: bool) -> String {
-        match crate::schedule::leaf(a, id) {
+        match self.leaf(a, id) {
             Some(Node::Num(n)) => {
                 if tex {
                     match n {

@@ -6,7 +6,7 @@
 //! wherever the facade crate is a dependency.
 
 use crate::dynamics::{Equations, MassAlgorithm};
-use crate::expr::{Id, SymKind};
+use crate::expr::{Arena, Id, SymKind};
 use crate::model::{Convention, JointKind, Model};
 use crate::schedule::{Ops, Program};
 use outputs::{functions, Function};
@@ -38,19 +38,20 @@ fn sym_tokens(model: &Model, kind: &SymKind) -> TokenStream {
 }
 
 /// The body of a function: `let`s, then assignments to the outputs; and, when `equations`, the
-/// program as text and LaTeX.
-fn body(model: &Model, eq: &Equations, f: &Function, equations: bool) -> (TokenStream, Ops, String, String) {
+/// program as text and LaTeX. `arena` is the equations' own, to which factoring adds nodes
+/// ([`Program::cheapest`]).
+fn body(model: &Model, arena: &mut Arena, f: &Function, equations: bool) -> (TokenStream, Ops, String, String) {
     let roots: Vec<Id> = f.outputs.iter().map(|o| o.2).collect();
-    let prog = Program::new(&eq.arena, &roots);
+    let (prog, roots) = Program::cheapest(arena, &roots);
+    let a = &*arena;
     let sym_tokens = |k: &SymKind| sym_tokens(model, k);
-    let lets = prog.rust_lets(&eq.arena, &sym_tokens);
-    let assigns = f.outputs.iter().map(|(place, _, id)| {
-        let v = prog.rust_operand(&eq.arena, *id, &sym_tokens);
+    let lets = prog.rust_lets(a, &sym_tokens);
+    let assigns = f.outputs.iter().zip(&roots).map(|((place, ..), id)| {
+        let v = prog.rust_operand(a, *id, &sym_tokens);
         quote! { #place = #v; }
     });
-    let named: Vec<(String, Id)> = f.outputs.iter().map(|o| (o.1.clone(), o.2)).collect();
-    let (text, latex) =
-        if equations { (prog.text(&eq.arena, &named), prog.latex(&eq.arena, &named)) } else { Default::default() };
+    let named: Vec<(String, Id)> = f.outputs.iter().zip(&roots).map(|(o, id)| (o.1.clone(), *id)).collect();
+    let (text, latex) = if equations { (prog.text(a, &named), prog.latex(a, &named)) } else { Default::default() };
     (quote! { #lets #(#assigns)* }, prog.ops(), text, latex)
 }
 
@@ -82,8 +83,9 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
     let mut ops_items = Vec::new();
     let mut text = String::new();
     let mut latex = String::new();
+    let mut arena = eq.arena.clone();
     for f in functions(eq, model) {
-        let (b, ops, t, l) = body(model, eq, &f, options.equations);
+        let (b, ops, t, l) = body(model, &mut arena, &f, options.equations);
         let ident = format_ident!("{}", f.name);
         let (adds, muls, divs, calls) = (ops.adds, ops.muls, ops.divs, ops.calls);
         let fname = f.name.as_str();
@@ -233,7 +235,7 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
         MassAlgorithm::CompositeRigidBody => "composite rigid body",
         MassAlgorithm::NewtonEulerColumns => "Newton-Euler columns",
     };
-    let last_origin = last_frame_origin(model, eq);
+    let last_origin = last_frame_origin(model, eq, &mut arena);
     let tasks = &model.tasks;
     let time_law = match &model.time_law {
         None => quote! { ::core::option::Option::None },
@@ -401,7 +403,7 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
 }
 
 /// Kinematics of the origin of the last link frame, for models without a constrained point.
-fn last_frame_origin(model: &Model, eq: &Equations) -> TokenStream {
+fn last_frame_origin(model: &Model, eq: &Equations, arena: &mut Arena) -> TokenStream {
     // The origin is the translation of T^(n); its C and d were derived with the other points.
     // A validated model has at least one link.
     let Some(t) = eq.transforms.last() else { return TokenStream::new() };
@@ -419,7 +421,7 @@ fn last_frame_origin(model: &Model, eq: &Equations) -> TokenStream {
     for r in 0..3 {
         outs.push((quote! { out.drift[#r] }, format!("o.d[{r}]"), jd.drift[r]));
     }
-    let (b, ..) = body(model, eq, &Function { name: "last_frame_origin".into(), outputs: outs }, false);
+    let (b, ..) = body(model, arena, &Function { name: "last_frame_origin".into(), outputs: outs }, false);
     quote! {
         /// Kinematics of the origin of the last link frame.
         #[allow(unused_variables, clippy::all)]

@@ -31,7 +31,7 @@ impl Program {
 
     /// The Rust expression of an output or operand: a literal, a symbol or a statement variable.
     pub fn rust_operand(&self, a: &Arena, id: Id, sym: &dyn Fn(&SymKind) -> TokenStream) -> TokenStream {
-        match crate::schedule::leaf(a, id) {
+        match self.leaf(a, id) {
             Some(Node::Num(n)) => {
                 let lit = Literal::f64_suffixed(n.to_f64());
                 quote! { #lit }

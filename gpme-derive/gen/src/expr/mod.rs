@@ -95,7 +95,7 @@ pub enum Node {
 }
 
 /// The arena. Symbols are interned by kind, nodes by structure.
-#[derive(Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub struct Arena {
     nodes: Vec<Node>,
     memo: HashMap<Node, Id>,

@@ -11,7 +11,10 @@ use crate::expr::{reachable, Arena, Func, Id, Node, SymKind};
 use crate::num::Num;
 use std::collections::{HashMap, HashSet};
 
+mod factor;
 mod share;
+
+pub use factor::factor_roots;
 
 /// Operation counts of a straight-line program. Negation is free (it folds into the add that
 /// uses it), `sin_cos` of one argument counts as two calls.
@@ -69,12 +72,15 @@ pub struct Program {
     /// `SinCos` statements whose angle is a joint coordinate, with its number from 1.
     joint_angle: HashMap<usize, usize>,
     pub roots: Vec<Id>,
+    /// The arena's length when the program was made: the pairs sharing makes are numbered from
+    /// here, whatever nodes the arena gains later (factoring another program adds some).
+    arena_len: usize,
 }
 
 /// The node of a leaf (a number or a symbol, emitted inline); `None` for a computed node,
-/// including the products sharing adds past the arena.
-pub(crate) fn leaf(a: &Arena, id: Id) -> Option<&Node> {
-    (id.index() < a.len()).then(|| a.node(id)).filter(|n| matches!(n, Node::Num(_) | Node::Sym(_)))
+/// including the products sharing adds past the first `arena_len` nodes.
+fn leaf_below(a: &Arena, arena_len: usize, id: Id) -> Option<&Node> {
+    (id.index() < arena_len).then(|| a.node(id)).filter(|n| matches!(n, Node::Num(_) | Node::Sym(_)))
 }
 
 fn sum_term(a: &Arena, t: Id) -> (bool, Id) {
@@ -188,6 +194,22 @@ fn operands(op: &Op) -> Vec<Id> {
 }
 
 impl Program {
+    /// The program for `roots` as built or with their sums factored ([`factor_roots`], which
+    /// adds nodes to `a`; all terms, or only those that no other node reads), whichever has the
+    /// fewest operations; with the roots it computes.
+    pub fn cheapest(a: &mut Arena, roots: &[Id]) -> (Program, Vec<Id>) {
+        // Every node first: a program names the pairs it makes by ids past the arena as it was.
+        let factored = [factor_roots(a, roots, false), factor_roots(a, roots, true)];
+        let mut best = (Program::new(a, roots), roots.to_vec());
+        for f in factored {
+            let p = Program::new(a, &f);
+            if p.ops().total() < best.0.ops().total() {
+                best = (p, f);
+            }
+        }
+        best
+    }
+
     /// Schedules every node the `roots` need, children before parents.
     pub fn new(a: &Arena, roots: &[Id]) -> Program {
         // Reachability through the emitted operands (a product reads the base of `x^-1`
@@ -257,7 +279,7 @@ impl Program {
             .iter()
             .enumerate()
             .filter_map(|(k, (_, op))| match op {
-                Op::SinCos(x) => match leaf(a, *x) {
+                Op::SinCos(x) => match leaf_below(a, a.len(), *x) {
                     Some(Node::Sym(s)) => match a.sym_info(*s).1 {
                         SymKind::Coord(i) => Some((k, i + 1)),
                         _ => None,
@@ -267,7 +289,7 @@ impl Program {
                 _ => None,
             })
             .collect();
-        Program { stmts, slot, cos_half, joint_angle, roots: roots.to_vec() }
+        Program { stmts, slot, cos_half, joint_angle, roots: roots.to_vec(), arena_len: a.len() }
     }
 
     /// Counts the operations of the program.
@@ -294,7 +316,7 @@ impl Program {
     pub fn eval(&self, a: &Arena, binding: &dyn crate::expr::Binding) -> Result<Vec<f64>, String> {
         let mut vals: Vec<(f64, f64)> = Vec::with_capacity(self.stmts.len());
         let operand = |vals: &Vec<(f64, f64)>, id: Id| -> Result<f64, String> {
-            match leaf(a, id) {
+            match self.leaf(a, id) {
                 Some(Node::Num(n)) => Ok(n.to_f64()),
                 Some(Node::Sym(s)) => {
                     let (name, kind) = a.sym_info(*s);
@@ -338,6 +360,12 @@ impl Program {
             vals.push(v);
         }
         self.roots.iter().map(|&r| operand(&vals, r)).collect()
+    }
+
+    /// The node of a leaf of this program (a number or a symbol, emitted inline); `None` for a
+    /// computed node.
+    pub(crate) fn leaf<'a>(&self, a: &'a Arena, id: Id) -> Option<&'a Node> {
+        leaf_below(a, self.arena_len, id)
     }
 
     /// The number of statements.
@@ -408,6 +436,15 @@ mod tests {
         let p = Program::new(&a, &[scaled, plain]);
         // x*y, (x*y)*z, 3*(x*y*z): three multiplications, not 2 + 3.
         assert_eq!(p.ops().muls, 3);
+        let v = p.eval(&a, &|k: &SymKind| match k {
+            SymKind::Coord(i) => Some([2.0, 5.0, 7.0][*i]),
+            _ => None,
+        });
+        assert_eq!(v, Ok(vec![210.0, 70.0]));
+        // Nodes added to the arena afterwards (factoring another program does) take ids that
+        // the program's pairs already have; the program still reads its own.
+        let grown: Vec<Id> = (11..21).map(|k| a.int(k)).collect();
+        assert!(grown.iter().any(|g| g.index() >= p.arena_len), "the arena must grow into the pairs' ids");
         let v = p.eval(&a, &|k: &SymKind| match k {
             SymKind::Coord(i) => Some([2.0, 5.0, 7.0][*i]),
             _ => None,
