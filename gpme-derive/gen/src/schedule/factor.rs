@@ -12,8 +12,8 @@
 //!
 //! It changes only how a value is grouped, so results agree with the unfactored program up to
 //! rounding. Since a product that another expression also needs is computed anyway, taking a
-//! factor out of it can cost more than it saves; [`super::Program::new`] schedules the roots
-//! both ways and keeps the cheaper program.
+//! factor out of it can cost more than it saves; [`super::Program::cheapest`] schedules the
+//! roots both ways and keeps the factored program only where it is clearly cheaper.
 
 use crate::expr::{reachable, Arena, Id, Node};
 use crate::num::Num;

@@ -2,8 +2,10 @@
 //! operand before its reader, and their operation counts.
 //!
 //! Hash-consing already shared every repeated subexpression, so common-subexpression elimination
-//! is the schedule itself: a node reachable from several outputs is computed once; then
-//! `share.rs` computes once what several flat products or sums have in common. The same
+//! is the schedule itself: a node reachable from several outputs is computed once. Before it,
+//! `factor.rs` may take factors out of sums ([`Program::cheapest`]); then `share.rs` computes
+//! once what several flat products or sums have in common, and `signs.rs` folds negations and
+//! merges the sums left equal up to sign. The same
 //! straight-line program is rendered as Rust tokens ([`crate::emit`]) and as text and LaTeX
 //! ([`crate::render`]), and its operations are counted from the same statements.
 
@@ -13,6 +15,7 @@ use std::collections::{HashMap, HashSet};
 
 mod factor;
 mod share;
+mod signs;
 
 pub use factor::factor_roots;
 
@@ -43,6 +46,13 @@ impl std::ops::Add for Ops {
         }
     }
 }
+
+/// The least saving, in percent of a program's operations, for which [`Program::cheapest`] keeps
+/// the factored program. Factoring lengthens live ranges (a factor is held until its sum is
+/// done), so a few operations saved can cost more in register spills: the Puma's `terms`,
+/// 549 -> 544 operations factored, grew from 4 993 to 5 261 bytes of AVX2 code and its stage
+/// measured 7 % slower (BENCHMARKS.md).
+pub const FACTORED_SAVING_PERCENT: usize = 3;
 
 /// How a scheduled node is computed, with operands that are leaves or earlier statements.
 #[derive(Clone, Debug)]
@@ -123,50 +133,6 @@ fn op_of(a: &Arena, id: Id) -> Option<Op> {
     })
 }
 
-/// Two-term sums that came out of sharing equal, or one the negation of the other (`-x4 - x3`
-/// beside `x3 + x4`), are computed once: the later reads the earlier, with its sign (a
-/// negation, which folds into the sums that read it).
-fn merge_equal_pairs(ops: &mut HashMap<Id, Op>) {
-    let mut pairs: Vec<Id> =
-        ops.iter().filter(|(_, op)| matches!(op, Op::Sum(ts) if ts.len() == 2)).map(|(id, _)| *id).collect();
-    pairs.sort();
-    let mut first: HashMap<(Id, Id, bool), (Id, bool)> = HashMap::new();
-    for id in pairs {
-        let Some(Op::Sum(ts)) = ops.get(&id) else { continue };
-        let [(n0, x0), (n1, x1)] = ts[..] else { continue };
-        let ((x, nx), y) = if x0 <= x1 { ((x0, n0), x1) } else { ((x1, n1), x0) };
-        match first.get(&(x, y, n0 != n1)) {
-            Some(&(earlier, sign)) => {
-                let negative = sign != nx;
-                ops.insert(id, Op::Prod { negative, coef: None, num: vec![(earlier, 1)], den: vec![] });
-            }
-            None => {
-                first.insert((x, y, n0 != n1), (id, nx));
-            }
-        }
-    }
-}
-
-/// A sum's term that is a product of one factor and a sign alone (`-x`, which sharing leaves
-/// where `-x*y` and `x*y` met) takes the sign itself and reads the factor.
-fn fold_negations(ops: &mut HashMap<Id, Op>) {
-    let negation = |op: Option<&Op>| match op {
-        Some(Op::Prod { negative: true, coef: None, num, den })
-            if den.is_empty() && num.len() == 1 && num[0].1 == 1 =>
-        {
-            Some(num[0].0)
-        }
-        _ => None,
-    };
-    let sums: Vec<Id> = ops.iter().filter(|(_, op)| matches!(op, Op::Sum(_))).map(|(id, _)| *id).collect();
-    for s in sums {
-        let Some(Op::Sum(ts)) = ops.get(&s) else { continue };
-        let folded: Vec<(bool, Id)> =
-            ts.iter().map(|&(neg, t)| negation(ops.get(&t)).map_or((neg, t), |x| (!neg, x))).collect();
-        ops.insert(s, Op::Sum(folded));
-    }
-}
-
 /// `ids` reordered so that every node comes after the nodes it reads (depth first, operands in
 /// the order of `ids`), otherwise as given.
 fn operands_first(ops: &HashMap<Id, Op>, ids: &[Id]) -> Vec<Id> {
@@ -218,16 +184,19 @@ fn operands(op: &Op) -> Vec<Id> {
 }
 
 impl Program {
-    /// The program for `roots` as built or with their sums factored ([`factor_roots`], which
-    /// adds nodes to `a`; all terms, or only those that no other node reads), whichever has the
-    /// fewest operations; with the roots it computes.
+    /// The program for `roots` as built, or with their sums factored ([`factor_roots`], which
+    /// adds nodes to `a`; all terms, or only those that no other node reads) where that saves
+    /// at least [`FACTORED_SAVING_PERCENT`] of the operations; with the roots it computes.
     pub fn cheapest(a: &mut Arena, roots: &[Id]) -> (Program, Vec<Id>) {
         // Every node first: a program names the pairs it makes by ids past the arena as it was.
         let factored = [factor_roots(a, roots, false), factor_roots(a, roots, true)];
-        let mut best = (Program::new(a, roots), roots.to_vec());
+        let plain = Program::new(a, roots);
+        let worth = (100 - FACTORED_SAVING_PERCENT) * plain.ops().total();
+        let mut best = (plain, roots.to_vec());
         for f in factored {
             let p = Program::new(a, &f);
-            if p.ops().total() < best.0.ops().total() {
+            let ops = p.ops().total();
+            if 100 * ops <= worth && ops < best.0.ops().total() {
                 best = (p, f);
             }
         }
@@ -261,10 +230,10 @@ impl Program {
         let sums = share::sums(&mut ops, a.len() + made.len());
         ops.extend(made);
         ops.extend(sums);
-        fold_negations(&mut ops);
+        signs::fold_negations(&mut ops);
         // Negations folded, sums that sharing left equal up to sign show as such.
-        merge_equal_pairs(&mut ops);
-        fold_negations(&mut ops);
+        signs::merge_equal_pairs(&mut ops);
+        signs::fold_negations(&mut ops);
         let mut by_id: Vec<Id> = reachable_ops(&ops, roots);
         by_id.sort();
         // The new pairs, and nodes that sharing found later in the arena (`3*x*y*z` reads
@@ -450,27 +419,6 @@ mod tests {
         assert_eq!(o.calls, 2);
         assert_eq!(o.adds, 1);
         assert_eq!(o.muls, 1 + 1);
-    }
-
-    /// `-c2*s3 - s2*c3` is the negation of `c2*s3 + s2*c3`: one addition, read with a sign.
-    #[test]
-    fn a_sum_equal_to_another_up_to_sign_is_read_from_it() {
-        let mut a = Arena::new();
-        let [c2, s3, s2, c3] = [0, 1, 2, 3].map(|i| a.sym(&format!("q{i}"), SymKind::Coord(i)));
-        let (x, y) = (a.mul(&[c2, s3]), a.mul(&[s2, c3]));
-        let sum = a.add(&[x, y]);
-        let (nx, ny) = (a.neg(x), a.neg(y));
-        let negated = a.add(&[nx, ny]);
-        assert_ne!(sum, negated);
-        let z = a.sym("z", SymKind::Coord(4));
-        let scaled = a.mul(&[negated, z]);
-        let p = Program::new(&a, &[sum, scaled]);
-        assert_eq!(p.ops(), Ops { adds: 1, muls: 3, divs: 0, calls: 0 });
-        let v = p.eval(&a, &|k: &SymKind| match k {
-            SymKind::Coord(i) => Some([2.0, 3.0, 5.0, 7.0, 11.0][*i]),
-            _ => None,
-        });
-        assert_eq!(v, Ok(vec![41.0, -451.0]));
     }
 
     #[test]
