@@ -13,7 +13,8 @@
 //! It changes only how a value is grouped, so results agree with the unfactored program up to
 //! rounding. Since a product that another expression also needs is computed anyway, taking a
 //! factor out of it can cost more than it saves; [`super::Program::cheapest`] schedules the
-//! roots both ways and keeps the factored program only where it is clearly cheaper.
+//! roots as built and factored two ways, and keeps a factored program only where it is clearly
+//! cheaper.
 
 use crate::expr::{reachable, Arena, Id, Node};
 use crate::num::Num;
@@ -111,7 +112,10 @@ fn horner(a: &mut Arena, terms: &[Id]) -> Id {
             *counts.entry(Common::Factor(f)).or_insert(0) += 1;
         }
         let magnitude = if coef.is_negative() { coef.neg() } else { *coef };
-        if !magnitude.is_one() && !magnitude.is_zero() && !powers.is_empty() {
+        // Only a rational coefficient: its reciprocal is exact, so the quotient's coefficients
+        // are the terms' own, not `c * fl(1 / c)`.
+        let rational = matches!(magnitude, Num::Rat(..));
+        if rational && !magnitude.is_one() && !magnitude.is_zero() && !powers.is_empty() {
             *counts.entry(Common::Coefficient(magnitude)).or_insert(0) += 1;
         }
     }
@@ -153,8 +157,8 @@ mod tests {
     use crate::expr::{eval, SymKind};
     use crate::schedule::Program;
 
-    /// `c1*c2*c3 - c1*s2*s3` beside `c2*c3 - s2*s3`, and `k*x*y*z` beside `x*y*z` (which sharing
-    /// pairs): the arena as the recursions build it, over six symbols.
+    /// `c1*c2*c3 - c1*s2*s3` beside `z*(c2*c3 - s2*s3) + 3*c2*s3`: a rotation's entry expanded
+    /// as the recursions build it, and its inner sum in another expression.
     fn rotation_like(a: &mut Arena) -> (Vec<Id>, [Id; 2]) {
         let s: Vec<Id> = (0..6).map(|i| a.sym(&format!("q{i}"), SymKind::Coord(i))).collect();
         let (c1, c2, c3, s2, s3, z) = (s[0], s[1], s[2], s[3], s[4], s[5]);
@@ -163,8 +167,8 @@ mod tests {
         let (p, q) = (a.mul(&[c2, c3]), a.mul(&[s2, s3]));
         let inner = a.sub(p, q);
         let k = a.int(3);
-        let (with_k, plain) = (a.mul(&[k, c2, s3, z]), a.mul(&[c2, s3, z]));
-        let other = a.add(&[with_k, plain, inner]);
+        let (scaled, with_k) = (a.mul(&[inner, z]), a.mul(&[k, c2, s3]));
+        let other = a.add(&[scaled, with_k]);
         (s, [expanded, other])
     }
 
@@ -190,9 +194,9 @@ mod tests {
         assert!(x.iter().zip(&y).all(|(x, y)| (x - y).abs() < 1e-14), "{x:?} vs {y:?}");
     }
 
-    /// The kept program is evaluated against the arena as factoring left it: pairs that sharing
-    /// makes are named by ids past the arena, so a program built before factoring added nodes
-    /// would read those nodes instead.
+    /// The program kept computes the roots, in the arena as factoring left it. (That a program
+    /// stays right when the arena grows after it is made is the schedule's test
+    /// `a_shared_part_found_later_in_the_arena_is_computed_first`.)
     #[test]
     fn the_cheapest_program_computes_the_roots() {
         let mut a = Arena::new();

@@ -5,9 +5,10 @@ use super::Op;
 use crate::expr::Id;
 use std::collections::HashMap;
 
-/// Two-term sums that came out of sharing equal, or one the negation of the other (`-x4 - x3`
-/// beside `x3 + x4`), are computed once: the later reads the earlier, with its sign (a
-/// negation, which folds into the sums that read it).
+/// Two-term sums that are equal, or one the negation of the other (`-x4 - x3` beside `x3 + x4`,
+/// which sharing leaves where `-c2*s3 - s2*c3` met `c2*s3 + s2*c3`), are computed once: the
+/// later reads the earlier, with its sign (a negation: it folds into the sums that read it, and a
+/// product that reads it computes `-x` as a statement of its own, counted free).
 pub(super) fn merge_equal_pairs(ops: &mut HashMap<Id, Op>) {
     let mut pairs: Vec<Id> =
         ops.iter().filter(|(_, op)| matches!(op, Op::Sum(ts) if ts.len() == 2)).map(|(id, _)| *id).collect();
