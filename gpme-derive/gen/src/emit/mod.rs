@@ -3,8 +3,9 @@
 //! Output is deterministic: statement order is arena order (the products and sums that sharing
 //! adds, and what they read, just before their first reader), which depends only on the
 //! declaration. Factoring adds to one arena shared by all the functions, so a function's order
-//! also depends on the functions emitted before it (`outputs.rs` fixes their order). Paths into the runtime are absolute (`::gpme::runtime`), so the expansion works
-//! wherever the facade crate is a dependency.
+//! also depends on the functions emitted before it (`outputs.rs` fixes their order). Paths into
+//! the runtime are absolute (`::gpme::runtime`), so the expansion works wherever the facade
+//! crate is a dependency.
 
 use crate::dynamics::{Equations, MassAlgorithm};
 use crate::expr::{Arena, Id, SymKind};

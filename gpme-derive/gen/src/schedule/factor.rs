@@ -45,10 +45,9 @@ pub fn factor_roots(a: &mut Arena, roots: &[Id], own_terms_only: bool) -> Vec<Id
             Node::Add(ts) => {
                 let (mut own, mut shared) = (Vec::new(), Vec::new());
                 for t in ts.iter() {
-                    match readers[t.index()] {
-                        _ if !own_terms_only => own.push(mapped(&memo, t)),
-                        1 => own.push(mapped(&memo, t)),
-                        _ => shared.push(mapped(&memo, t)),
+                    match !own_terms_only || readers[t.index()] == 1 {
+                        true => own.push(mapped(&memo, t)),
+                        false => shared.push(mapped(&memo, t)),
                     }
                 }
                 let own = horner(a, &own);

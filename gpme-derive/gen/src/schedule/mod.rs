@@ -5,9 +5,9 @@
 //! is the schedule itself: a node reachable from several outputs is computed once. Before it,
 //! `factor.rs` may take factors out of sums ([`Program::cheapest`]); then `share.rs` computes
 //! once what several flat products or sums have in common, and `signs.rs` folds negations and
-//! merges the sums left equal up to sign. The same
-//! straight-line program is rendered as Rust tokens ([`crate::emit`]) and as text and LaTeX
-//! ([`crate::render`]), and its operations are counted from the same statements.
+//! merges the sums left equal up to sign. The same straight-line program is rendered as Rust
+//! tokens ([`crate::emit`]) and as text and LaTeX ([`crate::render`]), and its operations are
+//! counted from the same statements.
 
 use crate::expr::{reachable, Arena, Func, Id, Node, SymKind};
 use crate::num::Num;
