@@ -76,7 +76,7 @@ fn simplification_and_schedule_preserve_values() {
             let factored = eval(&a, &roots, &bind(x)).unwrap();
             assert!(rel_diff(&built, &factored) < 1e-12, "case {case}: factored {factored:?} vs {built:?}");
         }
-        let (program, _) = Program::cheapest(&mut a, &[e, f]);
+        let program = Program::cheapest(&mut a, &[e, f]);
         let kept = program.eval(&a, &bind(x)).unwrap();
         assert!(rel_diff(&built, &kept) < 1e-12, "case {case}: the cheapest program {kept:?} vs {built:?}");
     }

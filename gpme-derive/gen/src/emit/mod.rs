@@ -44,15 +44,16 @@ fn sym_tokens(model: &Model, kind: &SymKind) -> TokenStream {
 /// ([`Program::cheapest`]).
 fn body(model: &Model, arena: &mut Arena, f: &Function, equations: bool) -> (TokenStream, Ops, String, String) {
     let roots: Vec<Id> = f.outputs.iter().map(|o| o.2).collect();
-    let (prog, roots) = Program::cheapest(arena, &roots);
+    let prog = Program::cheapest(arena, &roots);
+    let roots = &prog.roots;
     let a = &*arena;
     let sym_tokens = |k: &SymKind| sym_tokens(model, k);
     let lets = prog.rust_lets(a, &sym_tokens);
-    let assigns = f.outputs.iter().zip(&roots).map(|((place, ..), id)| {
+    let assigns = f.outputs.iter().zip(roots).map(|((place, ..), id)| {
         let v = prog.rust_operand(a, *id, &sym_tokens);
         quote! { #place = #v; }
     });
-    let named: Vec<(String, Id)> = f.outputs.iter().zip(&roots).map(|(o, id)| (o.1.clone(), *id)).collect();
+    let named: Vec<(String, Id)> = f.outputs.iter().zip(roots).map(|(o, id)| (o.1.clone(), *id)).collect();
     let (text, latex) = if equations { (prog.text(a, &named), prog.latex(a, &named)) } else { Default::default() };
     (quote! { #lets #(#assigns)* }, prog.ops(), text, latex)
 }

@@ -201,8 +201,8 @@ mod tests {
         let mut a = Arena::new();
         let (_, roots) = rotation_like(&mut a);
         let want = eval(&a, &roots, &at).unwrap();
-        let (program, kept) = Program::cheapest(&mut a, &roots);
-        assert_ne!(kept, roots.to_vec(), "factoring is cheaper here");
+        let program = Program::cheapest(&mut a, &roots);
+        assert_ne!(program.roots, roots.to_vec(), "factoring is cheaper here");
         let got = program.eval(&a, &at).unwrap();
         assert!(want.iter().zip(&got).all(|(x, y)| (x - y).abs() < 1e-14), "{want:?} vs {got:?}");
     }

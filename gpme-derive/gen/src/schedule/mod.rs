@@ -186,18 +186,17 @@ fn operands(op: &Op) -> Vec<Id> {
 impl Program {
     /// The program for `roots` as built, or with their sums factored ([`factor_roots`], which
     /// adds nodes to `a`; all terms, or only those that no other node reads) where that saves
-    /// at least [`FACTORED_SAVING_PERCENT`] of the operations; with the roots it computes.
-    pub fn cheapest(a: &mut Arena, roots: &[Id]) -> (Program, Vec<Id>) {
-        // Every node first: a program names the pairs it makes by ids past the arena as it was.
+    /// at least [`FACTORED_SAVING_PERCENT`] of the operations; its `roots` are the ones it computes.
+    pub fn cheapest(a: &mut Arena, roots: &[Id]) -> Program {
         let factored = [factor_roots(a, roots, false), factor_roots(a, roots, true)];
         let plain = Program::new(a, roots);
         let worth = (100 - FACTORED_SAVING_PERCENT) * plain.ops().total();
-        let mut best = (plain, roots.to_vec());
+        let mut best = plain;
         for f in factored {
             let p = Program::new(a, &f);
             let ops = p.ops().total();
-            if 100 * ops <= worth && ops < best.0.ops().total() {
-                best = (p, f);
+            if 100 * ops <= worth && ops < best.ops().total() {
+                best = p;
             }
         }
         best
