@@ -1,12 +1,12 @@
 //! The `gpme` binary: output shape, and bad input as one line with exit code 2.
 
 mod common;
-use common::gpme;
+use common::{gpme, Scratch};
 
-fn states_file(name: &str, text: &str) -> String {
-    let p = std::env::temp_dir().join(format!("gpme-cli-{}-{name}.json", std::process::id()));
+fn states_file(name: &str, text: &str) -> Scratch {
+    let p = Scratch::new("cli", &format!("{name}.json"));
     std::fs::write(&p, text).unwrap();
-    p.to_string_lossy().into_owned()
+    p
 }
 
 #[test]
@@ -24,9 +24,9 @@ fn eval_prints_every_key_and_agrees_with_numeric() {
         "ok",
         r#"[{"q": [0.1, 4.5, 0.2, 0.3], "qd": [0.1, 0.2, -0.3, 0.1], "qdd": [1, 0, 0, 0]}, {"q": [0, 4.7, 0, 0.3], "qd": [0, 0, 0, 0]}]"#,
     );
-    let (code, out, err) = gpme(&["eval", "paper_4link", "--states", &f]);
+    let (code, out, err) = gpme(&["eval", "paper_4link", "--states", f.arg()]);
     assert_eq!(code, 0, "{err}");
-    let (code, num, err) = gpme(&["eval", "paper_4link", "--states", &f, "--numeric"]);
+    let (code, num, err) = gpme(&["eval", "paper_4link", "--states", f.arg(), "--numeric"]);
     assert_eq!(code, 0, "{err}");
     let g: serde_json::Value = serde_json::from_str(&out).unwrap();
     let n: serde_json::Value = serde_json::from_str(&num).unwrap();
@@ -78,9 +78,9 @@ fn assert_agree(a: &serde_json::Value, b: &serde_json::Value) {
 fn eval_loads_a_model_file() {
     let f = states_file("puma", r#"[{"q": [0, 0.5, 0, 0, 0, 0], "qd": [0, 0, 0, 0, 0, 0]}]"#);
     let model = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/data/puma560.json");
-    let (code, out, err) = gpme(&["eval", model, "--states", &f]);
+    let (code, out, err) = gpme(&["eval", model, "--states", f.arg()]);
     assert_eq!(code, 0, "{err}");
-    let (code, compiled, err) = gpme(&["eval", "puma560", "--states", &f]);
+    let (code, compiled, err) = gpme(&["eval", "puma560", "--states", f.arg()]);
     assert_eq!(code, 0, "{err}");
     let (a, b): (serde_json::Value, serde_json::Value) =
         (serde_json::from_str(&out).unwrap(), serde_json::from_str(&compiled).unwrap());
@@ -96,11 +96,14 @@ fn bad_input_is_one_line_and_exit_2() {
     let nonfinite = states_file("nonfinite", r#"[{"q": [0, 4.7, 0, "x"], "qd": [0, 0, 0, 0]}]"#);
     let broken = states_file("broken", "[{");
     let cases: Vec<(Vec<&str>, &str)> = vec![
-        (vec!["eval", "paper4link", "--states", &good], "did you mean `paper_4link`"),
+        (vec!["eval", "paper4link", "--states", good.arg()], "did you mean `paper_4link`"),
         (vec!["eval", "paper_4link", "--states", "/nonexistent/states.json"], "cannot read states file"),
-        (vec!["eval", "paper_4link", "--states", &short], "has 2 entries"),
-        (vec!["eval", "paper_4link", "--states", &nonfinite], "[0].q[3]: invalid type: string \"x\", expected f64"),
-        (vec!["eval", "paper_4link", "--states", &broken], "not valid JSON"),
+        (vec!["eval", "paper_4link", "--states", short.arg()], "has 2 entries"),
+        (
+            vec!["eval", "paper_4link", "--states", nonfinite.arg()],
+            "[0].q[3]: invalid type: string \"x\", expected f64",
+        ),
+        (vec!["eval", "paper_4link", "--states", broken.arg()], "not valid JSON"),
         (vec!["frobnicate"], "unrecognized subcommand"),
     ];
     for (args, expect) in cases {
@@ -149,7 +152,10 @@ fn a_time_law_flag_is_refused_in_one_line_where_it_cannot_apply() {
             &["simulate", "paper_4link", "--time-law", "cycloid"],
             "--time-law: `cycloid` is not a time law; did you mean `cycloidal`?",
         ),
-        (&["check", "paper_4link", "--time-law", "quintic", "--limits", &limits], "paper_4link has no timed pattern"),
+        (
+            &["check", "paper_4link", "--time-law", "quintic", "--limits", limits.arg()],
+            "paper_4link has no timed pattern",
+        ),
         (&["simulate", "paper_4link", "--time-law", "quintic", "--t-end", "0.001"], "paper_4link has no timed pattern"),
     ];
     for (args, expect) in cases {
@@ -166,11 +172,10 @@ fn a_time_law_flag_is_refused_in_one_line_where_it_cannot_apply() {
 /// duration is one line naming the flag; `gpme list` names the model's task and law.
 #[test]
 fn a_compiled_timed_model_takes_its_law_from_the_command_line() {
-    let dir = std::env::temp_dir().join(format!("gpme-cli-{}-timed", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let d = dir.to_string_lossy().into_owned();
+    let dir = Scratch::new("cli", "timed");
+    let d = dir.arg();
     let (code, out, err) =
-        gpme(&["simulate", "planar_2r_line", "--time-law", "cycloidal", "--param", "T=0.8", "--out", &d]);
+        gpme(&["simulate", "planar_2r_line", "--time-law", "cycloidal", "--param", "T=0.8", "--out", d]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("time law: cycloidal, T = 0.8 s"), "{out}");
     let csv = std::fs::read_to_string(dir.join("nofriction.csv")).unwrap();
@@ -188,7 +193,7 @@ fn a_compiled_timed_model_takes_its_law_from_the_command_line() {
     assert!(worst < 1e-9, "E off the cycloidal line by {worst:e}");
     let _ = std::fs::remove_dir_all(&dir);
 
-    let (code, _, err) = gpme(&["simulate", "planar_2r_line", "--param", "T=-1", "--out", &d]);
+    let (code, _, err) = gpme(&["simulate", "planar_2r_line", "--param", "T=-1", "--out", d]);
     assert_eq!(code, 2);
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     assert!(err.contains("--param T"), "{err}");

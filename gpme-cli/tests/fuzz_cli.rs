@@ -1,18 +1,20 @@
 //! Seeded mutations of the shipped model files and of flag lists: the binary exits with 0, 1 or
 //! 2 only, says a failure in one line, and leaves either every file of a study or none.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use gpme_cli::rng::Rng;
 use serde_json::Value;
 
+mod common;
+use common::Scratch;
+
 const PAPER: &str = include_str!("../../models/data/paper_4link.json");
 const PUMA: &str = include_str!("../../models/data/puma560.json");
 
-fn scratch(name: &str) -> PathBuf {
-    let p = std::env::temp_dir().join(format!("gpme-fuzz-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&p);
+fn scratch(name: &str) -> Scratch {
+    let p = Scratch::new("fuzz", name);
     std::fs::create_dir_all(&p).unwrap();
     p
 }

@@ -5,6 +5,9 @@ use std::process::Command;
 
 use serde_json::{json, Value};
 
+mod common;
+use common::Scratch;
+
 const FROM: [f64; 2] = [1.2, 0.3];
 const TO: [f64; 2] = [0.9, 0.8];
 
@@ -17,8 +20,7 @@ fn quintic(t: f64) -> f64 {
 
 #[test]
 fn simulate_moves_a_timed_point_along_its_line() {
-    let dir = std::env::temp_dir().join(format!("gpme-pattern-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = Scratch::new("pattern", "timed");
     std::fs::create_dir_all(&dir).unwrap();
     let mut v: Value =
         serde_json::from_str(include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../models/data/planar_2r.json")))
@@ -64,5 +66,4 @@ fn simulate_moves_a_timed_point_along_its_line() {
     }
     assert_eq!(rows, 1201);
     assert!(worst < 1e-9, "E leaves the line's closed form by {worst} m");
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -1,14 +1,12 @@
 //! `gpme simulate`, `check` and `bench` run as a user would: files, exit codes, bad input.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 mod common;
-use common::gpme;
+use common::{gpme, Scratch};
 
-fn scratch(name: &str) -> PathBuf {
-    let p = std::env::temp_dir().join(format!("gpme-study-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&p);
-    p
+fn scratch(name: &str) -> Scratch {
+    Scratch::new("study", name)
 }
 
 fn file(dir: &Path, name: &str, text: &str) -> String {
@@ -233,7 +231,8 @@ fn lugre_mu_swapped_runs_the_usual_stribeck_curve() {
 #[test]
 fn leaving_a_joints_travel_is_reported() {
     // A plane 5 m up sends the slider far below its travel of [0, 0.4] m.
-    let limits = file(&scratch("travel"), "none.toml", "");
+    let dir = scratch("travel");
+    let limits = file(&dir, "none.toml", "");
     let args =
         ["check", "paper_4link", "--t-end", "0.05", "--friction", "off", "--param", "z_a=5", "--limits", &limits];
     let (code, out, err) = gpme(&args);

@@ -8,11 +8,10 @@ use std::process::Command;
 const EXAMPLES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/sweeps");
 
 mod common;
-use common::gpme;
+use common::{gpme, Scratch};
 
-fn scratch(name: &str) -> PathBuf {
-    let p = std::env::temp_dir().join(format!("gpme-sweep-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&p);
+fn scratch(name: &str) -> Scratch {
+    let p = Scratch::new("sweep", name);
     std::fs::create_dir_all(&p).unwrap();
     p
 }

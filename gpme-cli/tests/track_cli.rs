@@ -1,15 +1,11 @@
 //! `gpme track` (issue 11): the README's three cases, where every law must cut the open-loop tip
 //! error at least tenfold; computed torque on a perfect plant; and bad input.
 
-use std::path::PathBuf;
-
 mod common;
-use common::gpme;
+use common::{gpme, Scratch};
 
-fn scratch(name: &str) -> PathBuf {
-    let p = std::env::temp_dir().join(format!("gpme-track-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&p);
-    p
+fn scratch(name: &str) -> Scratch {
+    Scratch::new("track", name)
 }
 
 /// Runs `gpme track` and returns its report.
