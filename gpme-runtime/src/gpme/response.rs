@@ -4,6 +4,8 @@ use super::{dot, Bias, Gpme};
 #[cfg(doc)]
 use crate::linalg::Ldlt;
 use crate::model::FixedSplit;
+#[cfg(doc)]
+use crate::model::Projected;
 
 /// Eq. (12) at one state as an affine map of forces added to `f`:
 /// `qdd(f + g) = qdd + B' P^-1 B g` with `B = L^-1 T'` (`L P L' = T' M T`, [`Ldlt`]), since a solve is
@@ -18,6 +20,11 @@ pub struct Response<const N: usize, const M: usize> {
     pub b: [[f64; N]; N],
     /// `P^-1`, the first `N - M` entries.
     pub inv_pivot: [f64; N],
+    /// What `B` is made of, for [`Response::reduce_row`]: the split, `D` ([`Projected::d`]) and
+    /// `L` below its diagonal.
+    pub(crate) split: FixedSplit<N, M>,
+    pub(crate) d: [[f64; N]; M],
+    pub(crate) l: [[f64; N]; N],
 }
 
 impl<const N: usize, const M: usize> Response<N, M> {
@@ -29,6 +36,31 @@ impl<const N: usize, const M: usize> Response<N, M> {
             y[r] = self.inv_pivot[r] * dot(&self.b[r], g);
         }
         y
+    }
+
+    /// `B row'`: a linear function of `qdd` (a row of the joint-force map) as a function of the
+    /// independent directions, `row qdd(g) = row qdd + (B row')' P^-1 B g`. Computed as
+    /// `L^-1 T' row'`: `T'` is the identity at the independent coordinates and `D'` at the
+    /// dependent ones, so each entry costs `M` multiplications, where a product with `B`'s
+    /// rows costs `N`.
+    #[inline(always)]
+    pub fn reduce_row(&self, row: &[f64; N]) -> [f64; N] {
+        let n = N.saturating_sub(M);
+        let FixedSplit { independent, dependent } = &self.split;
+        let mut x = [0.0; N];
+        for r in 0..n {
+            let mut s = row[independent[r]];
+            for l in 0..M {
+                s += self.d[l][r] * row[dependent[l]];
+            }
+            x[r] = s;
+        }
+        for r in 0..n {
+            for k in 0..r {
+                x[r] -= self.l[r][k] * x[k];
+            }
+        }
+        x
     }
 
     /// `qdd + B' y`: the accelerations for added forces whose reduction is `y`.
@@ -70,7 +102,14 @@ impl<const N: usize, const M: usize> Gpme<'_, N, M> {
             col[..n].copy_from_slice(&p.d[l][..n]);
             put(dependent[l], col);
         }
-        Response { qdd: self.solve_with(f, bias), b, inv_pivot: *self.reduced.inverse_pivots() }
+        Response {
+            qdd: self.solve_with(f, bias),
+            b,
+            inv_pivot: *self.reduced.inverse_pivots(),
+            split: self.split,
+            d: p.d,
+            l: *self.reduced.lower(),
+        }
     }
 }
 
@@ -101,5 +140,12 @@ mod tests {
             }
         }
         assert_eq!(response.b[2], [0.0; 3], "rows from N - M on are zero");
+        for row in [[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.7, -1.3, 2.1]] {
+            let reduced = response.reduce_row(&row);
+            for r in 0..2 {
+                let direct: f64 = (0..3).map(|k| row[k] * response.b[r][k]).sum();
+                assert!((reduced[r] - direct).abs() < 1e-14, "{row:?}: {reduced:?}");
+            }
+        }
     }
 }

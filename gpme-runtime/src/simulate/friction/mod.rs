@@ -88,6 +88,9 @@ mod tests {
             qdd: [0.0; N],
             b: core::array::from_fn(|r| core::array::from_fn(|k| f64::from(u8::from(r == k)))),
             inv_pivot: [1.0; N],
+            split: crate::model::fixed_split::<N, 0>(&core::array::from_fn::<usize, N, _>(|k| k), &[]).unwrap(),
+            d: [],
+            l: [[0.0; N]; N],
         };
         let lugre =
             LuGre { mu_s: 0.0, mu_k: 0.0, sigma0: 0.0, sigma1: 0.0, sigma2: 0.0, stribeck_velocity: 1.0, lever: 1.0 };

@@ -6,7 +6,8 @@
 //! independent directions, and the fixed point is `f_n = |r(f_n)|`, joint by joint. An
 //! evaluation of that map costs no solve. Its Jacobian `U V` (`U_j = r_j' F_j / |r_j|`) has rank
 //! `N - M`, so the Newton step `(I - U V) d = |r| - f_n` is solved through the `N - M`-square
-//! `I - V U` (Woodbury). From the warm start the first change is 3e-7 to 9e-5 at the median of
+//! `I - V U` (Woodbury), whose unknown is the step's reduction `V d`: the loop steps `y` by it
+//! and computes `f_n` beside, for the tolerance. From the warm start the first change is 3e-7 to 9e-5 at the median of
 //! an RK4 stage, up to 2e-3 in fast transients of the bristle state (BENCHMARKS.md),
 //! and the map is nearly linear (`|r|` curves only across `r`), so the second or third
 //! evaluation meets the tolerance where substitution, contracting by about 0.1, needs four or
@@ -43,26 +44,28 @@ pub(super) fn resolve<const N: usize, const M: usize>(
             v[r][j] = response.inv_pivot[r] * response.b[r][j] * per_normal;
         }
     }
-    // The joint forces' x and y rows over the independent directions, F_j = F1_j B':
-    // r_j = a_j + F_j y.
+    // The joint forces' x and y rows over the independent directions, F_j = F1_j B'
+    // ([`Response::reduce_row`]): r_j = a_j + F_j y.
     let (mut a, mut fb) = ([[0.0; 2]; N], [[[0.0; N]; 2]; N]);
     for j in 0..N {
         for c in 0..2 {
             a[j][c] = map.f0[j][c] + dot(&map.f1[j][c], &response.qdd);
-            for r in 0..n {
-                fb[j][c][r] = dot(&map.f1[j][c], &response.b[r]);
-            }
+            fb[j][c] = response.reduce_row(&map.f1[j][c]);
         }
     }
+    // The iterate is kept in both spaces: `normal`, whose change the tolerance is on, and
+    // `y = V normal`, which the map reads. Newton's step moves `y` by `z` directly (below), so
+    // that the next evaluation does not wait on `V normal`: the loop's dependent chain is the map,
+    // the square root, the step's `N - M`-square solve and one addition.
     let mut normal = warm;
+    let mut y = [0.0; N];
+    for r in 0..n {
+        y[r] = dot(&v[r], &normal);
+    }
     let mut last_change = f64::INFINITY;
     let limit = NEWTON_EVALUATIONS.min(settings.friction_max_iterations);
     for evaluation in 1..=limit {
-        let mut y = [0.0; N];
-        for r in 0..n {
-            y[r] = dot(&v[r], &normal);
-        }
-        let (mut reaction, mut f_new, mut change) = ([[0.0; 2]; N], [0.0; N], 0.0f64);
+        let (mut reaction, mut squared, mut f_new, mut change) = ([[0.0; 2]; N], [0.0; N], [0.0; N], 0.0f64);
         for j in 0..N {
             for c in 0..2 {
                 let mut x = a[j][c];
@@ -72,7 +75,8 @@ pub(super) fn resolve<const N: usize, const M: usize>(
                 reaction[j][c] = x;
             }
             let [x, y] = reaction[j];
-            f_new[j] = crate::math::sqrt(x * x + y * y);
+            squared[j] = x * x + y * y;
+            f_new[j] = crate::math::sqrt(squared[j]);
             change = change.max((f_new[j] - normal[j]).abs() / (1.0 + f_new[j]));
         }
         // (`f64::max` skips a NaN, so the forces themselves are checked.)
@@ -91,17 +95,20 @@ pub(super) fn resolve<const N: usize, const M: usize>(
         // U_j = d|r_j|/dy, and the step through I - V U: d = R + U (I - V U)^-1 V R. Where
         // r_j = 0, |r_j| has no derivative; 0 is in its subdifferential and is exact for a joint
         // that carries no load whatever the friction (an iterate that only lands there once is
-        // caught by the change not shrinking).
+        // caught by the change not shrinking). `1 / |r_j|` is `|r_j| / r_j^2`, whose division
+        // runs beside the square root rather than after it.
         let mut u = [[0.0; N]; N];
         for j in 0..N {
             if f_new[j] > 0.0 {
-                let inv = 1.0 / f_new[j];
+                let inv = f_new[j] * (1.0 / squared[j]);
                 for r in 0..n {
                     u[j][r] = (reaction[j][0] * fb[j][0][r] + reaction[j][1] * fb[j][1][r]) * inv;
                 }
             }
         }
-        let (mut s, mut w) = ([[0.0; N]; N], [0.0; N]);
+        // z = (I - V U)^-1 (V |r| - y): with y = V f_n, the reduction of Newton's step from f_n
+        // to f_n + d = |r| + U z, and y + z = V (f_n + d).
+        let (mut s, mut z) = ([[0.0; N]; N], [0.0; N]);
         for r in 0..n {
             for q in 0..n {
                 let mut x = if r == q { 1.0 } else { 0.0 };
@@ -110,20 +117,20 @@ pub(super) fn resolve<const N: usize, const M: usize>(
                 }
                 s[r][q] = x;
             }
-            for j in 0..N {
-                w[r] += v[r][j] * (f_new[j] - normal[j]);
-            }
+            z[r] = dot(&v[r], &f_new) - y[r];
         }
-        if !solve_small(&s, &mut w, n) {
+        if !solve_small(&s, &mut z, n) {
             return Err(evaluation);
         }
-        // f_n + d = |r| + U z.
         for j in 0..N {
             let mut x = f_new[j];
             for r in 0..n {
-                x += u[j][r] * w[r];
+                x += u[j][r] * z[r];
             }
             normal[j] = x;
+        }
+        for r in 0..n {
+            y[r] += z[r];
         }
     }
     Err(limit)
