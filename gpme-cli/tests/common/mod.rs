@@ -18,10 +18,11 @@ pub fn gpme(args: &[&str]) -> (i32, String, String) {
     )
 }
 
-/// A path in the temporary directory, unique to this process and `name` (whose characters other
-/// than letters, digits, `-`, `_` and `.` become `_`, so that it is one entry), removed (file or
-/// folder) when dropped, so that a test run leaves nothing behind, and removed at the start too,
-/// in case a killed run left it. A test that fails keeps its files only while it unwinds.
+/// A path in the temporary directory, named by the process and `name` (whose characters other
+/// than letters, digits, `-`, `_` and `.` become `_`, so that it is one entry; the tests give
+/// names that stay distinct), removed (file or folder) when dropped, so that a test run leaves
+/// nothing behind, and at creation, should an earlier process of the same id have left it. A
+/// test that fails keeps its files only while it unwinds.
 pub struct Scratch(PathBuf);
 
 impl Scratch {

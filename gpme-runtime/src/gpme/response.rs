@@ -21,7 +21,8 @@ pub struct Response<const N: usize, const M: usize> {
     /// `P^-1`, the first `N - M` entries.
     pub inv_pivot: [f64; N],
     /// What `B` is made of, for [`Response::reduce_row`]: the split, `D` ([`Projected::d`]) and
-    /// `L` below its diagonal.
+    /// `L` below its diagonal. `B` twice, as `b` and as its factors: a caller that changes `b`
+    /// changes what [`Response::qdd_for`] and [`Response::reduce`] see, not this.
     pub(crate) split: FixedSplit<N, M>,
     pub(crate) d: [[f64; N]; M],
     pub(crate) l: [[f64; N]; N],
@@ -41,8 +42,8 @@ impl<const N: usize, const M: usize> Response<N, M> {
     /// `B row'`: a linear function of `qdd` (a row of the joint-force map) as a function of the
     /// independent directions, `row qdd(g) = row qdd + (B row')' P^-1 B g`. Computed as
     /// `L^-1 T' row'`: `T'` is the identity at the independent coordinates and `D'` at the
-    /// dependent ones, so each entry costs `M` multiplications, where a product with `B`'s
-    /// rows costs `N`.
+    /// dependent ones, so entry `r` costs `M + r` multiplications (`T'`, then `L^-1`), where a
+    /// product with a row of `B` costs `N`.
     #[inline(always)]
     pub fn reduce_row(&self, row: &[f64; N]) -> [f64; N] {
         let n = N.saturating_sub(M);
@@ -115,12 +116,14 @@ impl<const N: usize, const M: usize> Gpme<'_, N, M> {
 
 #[cfg(test)]
 mod tests {
+    use super::Response;
     use crate::gpme::{project, Gpme};
     use crate::model::{fixed_split, Projected};
     use crate::Terms;
 
     /// `qdd(f) + B' P^-1 B g` is the solve for `f + g`, for a split whose dependent coordinate is not
-    /// the last (so that `T'`'s columns are placed by the split, not by position).
+    /// the last (so that `T'`'s columns are placed by the split, not by position); and
+    /// [`Response::reduce_row`] is the product with `B`'s rows.
     #[test]
     fn the_response_to_added_forces_is_the_solve_for_them() {
         let mass = [[4.0, 1.0, 0.5], [1.0, 3.0, 0.2], [0.5, 0.2, 2.0]];
@@ -140,10 +143,37 @@ mod tests {
             }
         }
         assert_eq!(response.b[2], [0.0; 3], "rows from N - M on are zero");
-        for row in [[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.7, -1.3, 2.1]] {
+        reduces_rows_as_b(&response);
+    }
+
+    /// `reduce_row` is the product with `B`'s rows, for one dependent coordinate of three and for
+    /// two of four (`L` of 2 and 3 columns, `D` of 1 and 2 rows, dependent coordinates between
+    /// independent ones), with `T' M T` far from diagonal so that every entry of `L` counts.
+    #[test]
+    fn a_row_is_reduced_as_the_rows_of_b_reduce_it() {
+        let mass = [[5.0, 1.5, 0.5, 1.0], [1.5, 4.0, 1.2, -0.8], [0.5, 1.2, 3.0, 0.6], [1.0, -0.8, 0.6, 2.5]];
+        let a = [[0.3, -1.0, 0.7, 0.4], [0.9, 0.2, -0.5, 1.1]];
+        let one = Terms::<4, 1> { mass, a: [a[0]], ..Default::default() };
+        let split = fixed_split::<4, 1>(&[0, 1, 3], &[2]).unwrap();
+        let mut projected = Projected::default();
+        project(&one, &split, &mut projected).unwrap();
+        let g = Gpme::factor(&projected, &one.a, &split).unwrap();
+        reduces_rows_as_b(&g.response(&[0.0; 4], &g.bias(&[0.0])));
+        let two = Terms::<4, 2> { mass, a, ..Default::default() };
+        let split = fixed_split::<4, 2>(&[1, 3], &[2, 0]).unwrap();
+        let mut projected = Projected::default();
+        project(&two, &split, &mut projected).unwrap();
+        let g = Gpme::factor(&projected, &two.a, &split).unwrap();
+        reduces_rows_as_b(&g.response(&[0.0; 4], &g.bias(&[0.0; 2])));
+    }
+
+    fn reduces_rows_as_b<const N: usize, const M: usize>(response: &Response<N, M>) {
+        let mut rows: Vec<[f64; N]> = (0..N).map(|i| core::array::from_fn(|k| f64::from(u8::from(i == k)))).collect();
+        rows.push(core::array::from_fn(|k| 0.7 - 1.3 * k as f64 + 0.4 * (k * k) as f64));
+        for row in rows {
             let reduced = response.reduce_row(&row);
-            for r in 0..2 {
-                let direct: f64 = (0..3).map(|k| row[k] * response.b[r][k]).sum();
+            for r in 0..N - M {
+                let direct: f64 = (0..N).map(|k| row[k] * response.b[r][k]).sum();
                 assert!((reduced[r] - direct).abs() < 1e-14, "{row:?}: {reduced:?}");
             }
         }

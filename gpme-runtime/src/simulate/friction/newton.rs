@@ -7,11 +7,11 @@
 //! evaluation of that map costs no solve. Its Jacobian `U V` (`U_j = r_j' F_j / |r_j|`) has rank
 //! `N - M`, so the Newton step `(I - U V) d = |r| - f_n` is solved through the `N - M`-square
 //! `I - V U` (Woodbury), whose unknown is the step's reduction `V d`: the loop steps `y` by it
-//! and computes `f_n` beside, for the tolerance. From the warm start the first change is 3e-7 to 9e-5 at the median of
-//! an RK4 stage, up to 2e-3 in fast transients of the bristle state (BENCHMARKS.md),
-//! and the map is nearly linear (`|r|` curves only across `r`), so the second or third
-//! evaluation meets the tolerance where substitution, contracting by about 0.1, needs four or
-//! five even with Aitken's relaxation.
+//! and computes `f_n` beside, for the tolerance and the friction it returns. From the warm start
+//! the first change is 3e-7 to 9e-5 at the median of an RK4 stage, up to 2e-3 in fast transients
+//! of the bristle state (BENCHMARKS.md), and the map is nearly linear (`|r|` curves only across
+//! `r`), so the second or third evaluation meets the tolerance where substitution, contracting by
+//! about 0.1, needs four or five even with Aitken's relaxation.
 
 use super::super::{finite, Settings};
 use super::{ForceMap, Resolved};
@@ -53,10 +53,11 @@ pub(super) fn resolve<const N: usize, const M: usize>(
             fb[j][c] = response.reduce_row(&map.f1[j][c]);
         }
     }
-    // The iterate is kept in both spaces: `normal`, whose change the tolerance is on, and
-    // `y = V normal`, which the map reads. Newton's step moves `y` by `z` directly (below), so
-    // that the next evaluation does not wait on `V normal`: the loop's dependent chain is the map,
-    // the square root, the step's `N - M`-square solve and one addition.
+    // The iterate is kept in both spaces: `normal`, whose change the tolerance is on and whose
+    // friction is returned, and `y = V normal`, which the map reads. Newton's step moves `y` by
+    // `z` directly (below), so that the next evaluation does not wait on `V normal`: the loop's
+    // dependent chain is the map, the square root (with `1 / r^2` beside it), `U` and `I - V U`,
+    // their `N - M`-square solve and one addition.
     let mut normal = warm;
     let mut y = [0.0; N];
     for r in 0..n {
@@ -96,7 +97,8 @@ pub(super) fn resolve<const N: usize, const M: usize>(
         // r_j = 0, |r_j| has no derivative; 0 is in its subdifferential and is exact for a joint
         // that carries no load whatever the friction (an iterate that only lands there once is
         // caught by the change not shrinking). `1 / |r_j|` is `|r_j| / r_j^2`, whose division
-        // runs beside the square root rather than after it.
+        // runs beside the square root rather than after it; below |r_j| = 1e-154, `1 / r_j^2`
+        // overflows, `I - V U` is not finite, and the stage goes to the fixed-point loop.
         let mut u = [[0.0; N]; N];
         for j in 0..N {
             if f_new[j] > 0.0 {
