@@ -30,9 +30,9 @@ fn operation_counts_stay_within_their_budgets() {
     assert!(ops(&gpme_models::paper_4link::INFO, "terms") <= 380);
     assert!(ops(&gpme_models::panda::INFO, "point_flange") <= 700);
     // The goal for the Puma's M, h and g is 600; 550 since the inertias are regrouped (622 with
-    // the links' own), 549 since sums that sharing leaves equal up to sign are computed once;
-    // held so that it does not grow.
-    assert!(ops(&gpme_models::puma560::INFO, "terms") <= 549);
+    // the links' own), 549 since sums that sharing leaves equal up to sign are computed once,
+    // 535 since a sum reads a scheduled two-term sum it holds; held so that it does not grow.
+    assert!(ops(&gpme_models::puma560::INFO, "terms") <= 535);
 }
 
 /// A stage with friction takes the terms and the joint-force map from one generated function;

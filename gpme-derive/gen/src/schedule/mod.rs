@@ -14,6 +14,7 @@ use crate::num::Num;
 use std::collections::{HashMap, HashSet};
 
 mod factor;
+mod pair_counts;
 mod share;
 mod signs;
 

@@ -14,12 +14,11 @@
 //! rounding of a reordered product or sum; the property tests compare the emitted code with the
 //! numeric path on random states.
 
+use super::pair_counts::PairCounts;
 use super::Op;
 use crate::expr::Id;
 use crate::num::Num;
-use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap};
-use std::hash::Hash;
+use std::collections::HashMap;
 
 /// A product's factors, each repeated by its power, sorted, with its coefficient (its magnitude;
 /// the sign stays with the product) as one more factor: the multiset this pass regroups, so that
@@ -138,37 +137,33 @@ pub(super) fn sums(ops: &mut HashMap<Id, Op>, next_id: usize) -> Vec<(Id, Op)> {
             }
         };
         for k in pairs.holders((x, y, differ)) {
-            let t = &mut terms[k];
-            if t.len() < 3 {
+            let old = terms[k].clone();
+            if !read_pair(&mut terms[k], (x, y, differ), (p, negated)) {
                 continue;
             }
-            let Some(i) = t.iter().position(|&(f, _)| f == x) else { continue };
-            let Some(j) = t.iter().position(|&(f, _)| f == y) else { continue };
-            if (t[i].1 != t[j].1) != differ {
-                continue;
-            }
-            let old = t.clone();
-            let sign = t[i].1 != negated;
-            // A sum that already reads `p` with the same sign is left as it is (a term twice);
-            // with the other sign the two cancel, unless nothing would be left (an empty sum).
-            if t.contains(&(p, sign)) || (t.len() == 3 && t.contains(&(p, !sign))) {
-                continue;
-            }
-            let (lo, hi) = if i < j { (i, j) } else { (j, i) };
-            t.remove(hi);
-            t.remove(lo);
-            match t.iter().position(|&term| term == (p, !sign)) {
-                Some(c) => {
-                    t.remove(c);
-                }
-                None => t.push((p, sign)),
-            }
-            t.sort();
             pairs.remove(&term_pairs(&old));
-            pairs.add(k, &term_pairs(t));
+            pairs.add(k, &term_pairs(&terms[k]));
             // A sum down to two terms is itself a pair that later sums can read.
-            if let [(x0, n0), (x1, n1)] = t[..] {
+            if let [(x0, n0), (x1, n1)] = terms[k][..] {
                 known.entry((x0, x1, n0 != n1)).or_insert((owners[k], n0));
+            }
+        }
+    }
+    // A pair in one sum only is not worth a new addition, but one already scheduled as a
+    // two-term sum costs nothing to read (`x64 + x65 + x83` beside `x66 = x64 + x65`).
+    for k in 0..terms.len() {
+        let mut read = true;
+        while read {
+            read = false;
+            for pair in term_pairs(&terms[k]) {
+                let Some(&found) = known.get(&pair) else { continue };
+                if found.0 != owners[k] && read_pair(&mut terms[k], pair, found) {
+                    if let [(x0, n0), (x1, n1)] = terms[k][..] {
+                        known.entry((x0, x1, n0 != n1)).or_insert((owners[k], n0));
+                    }
+                    read = true;
+                    break;
+                }
             }
         }
     }
@@ -179,6 +174,37 @@ pub(super) fn sums(ops: &mut HashMap<Id, Op>, next_id: usize) -> Vec<(Id, Op)> {
         ops.insert(*id, Op::Sum(ts));
     }
     made
+}
+
+/// Puts `p` in place of the terms `x` and `y` of the sum `t` (`p` is `x + y`, or `x - y` where
+/// `differ`; its negation where `negated`); false, leaving `t` alone, unless `t` has three terms
+/// or more and holds `x` and `y` with signs that differ where `differ` does. A sum that already
+/// reads `p` with the same sign is left as it is (a term twice); with the other sign the two
+/// cancel, unless nothing would be left (an empty sum).
+fn read_pair(t: &mut Terms, (x, y, differ): (Id, Id, bool), (p, negated): (Id, bool)) -> bool {
+    if t.len() < 3 {
+        return false;
+    }
+    let Some(i) = t.iter().position(|&(f, _)| f == x) else { return false };
+    let Some(j) = t.iter().position(|&(f, _)| f == y) else { return false };
+    if (t[i].1 != t[j].1) != differ {
+        return false;
+    }
+    let sign = t[i].1 != negated;
+    if t.contains(&(p, sign)) || (t.len() == 3 && t.contains(&(p, !sign))) {
+        return false;
+    }
+    let (lo, hi) = if i < j { (i, j) } else { (j, i) };
+    t.remove(hi);
+    t.remove(lo);
+    match t.iter().position(|&term| term == (p, !sign)) {
+        Some(c) => {
+            t.remove(c);
+        }
+        None => t.push((p, sign)),
+    }
+    t.sort();
+    true
 }
 
 fn monomial(op: &Op, coefs: &mut Vec<Num>) -> Monomial {
@@ -233,66 +259,6 @@ fn term_pairs(t: &Terms) -> Vec<(Id, Id, bool)> {
     out.sort();
     out.dedup();
     out
-}
-
-/// For every pair, how many products (or sums) hold it and which: kept up to date as they are
-/// regrouped, so that each pass costs the products it changes rather than a recount of all.
-#[derive(Debug)]
-struct PairCounts<K> {
-    count: HashMap<K, usize>,
-    holders: HashMap<K, Vec<usize>>,
-    /// `(count, pair)` each time a count changes; entries whose count is no longer the pair's
-    /// are dropped as they come up.
-    heap: BinaryHeap<(usize, Reverse<K>)>,
-}
-
-impl<K> Default for PairCounts<K> {
-    fn default() -> Self {
-        PairCounts { count: HashMap::new(), holders: HashMap::new(), heap: BinaryHeap::new() }
-    }
-}
-
-impl<K: Copy + Ord + Hash> PairCounts<K> {
-    fn add(&mut self, item: usize, pairs: &[K]) {
-        for &k in pairs {
-            let c = self.count.entry(k).or_insert(0);
-            *c += 1;
-            self.heap.push((*c, Reverse(k)));
-            self.holders.entry(k).or_default().push(item);
-        }
-    }
-
-    fn remove(&mut self, pairs: &[K]) {
-        for k in pairs {
-            if let Some(c) = self.count.get_mut(k) {
-                *c -= 1;
-                self.heap.push((*c, Reverse(*k)));
-            }
-        }
-    }
-
-    /// The pair held by the most items, if by two or more; ties to the smallest pair, so that the
-    /// output depends only on the program.
-    fn most_common(&mut self) -> Option<K> {
-        while let Some(&(c, Reverse(k))) = self.heap.peek() {
-            if c < 2 {
-                return None;
-            }
-            self.heap.pop();
-            if self.count.get(&k) == Some(&c) {
-                return Some(k);
-            }
-        }
-        None
-    }
-
-    /// The items that held `k` at some point, in order, each once (the caller checks each).
-    fn holders(&mut self, k: K) -> Vec<usize> {
-        let mut items = self.holders.remove(&k).unwrap_or_default();
-        items.sort_unstable();
-        items.dedup();
-        items
-    }
 }
 
 /// Removes one `x` and one `y` from `m` (sorted); false, leaving `m` alone, unless both are in it.
@@ -429,6 +395,26 @@ mod tests {
         };
         assert_eq!(terms(61), vec![t(false, 3), t(true, 60)]);
         assert_eq!(terms(62), vec![t(false, 4)]);
+    }
+
+    #[test]
+    fn a_pair_in_one_sum_is_read_from_a_scheduled_two_term_sum() {
+        // 70 = a + b and 71 = a - b are scheduled; 72 = a + b + c and 73 = -a + b + d hold their
+        // pairs alone, which is no reason for a new sum, but reason to read the ones there.
+        let t = |neg: bool, i: usize| (neg, id(i));
+        let mut ops = HashMap::from([
+            (id(70), Op::Sum(vec![t(false, 1), t(false, 2)])),
+            (id(71), Op::Sum(vec![t(false, 1), t(true, 2)])),
+            (id(72), Op::Sum(vec![t(false, 1), t(false, 2), t(false, 3)])),
+            (id(73), Op::Sum(vec![t(true, 1), t(false, 2), t(false, 4)])),
+        ]);
+        assert!(sums(&mut ops, 100).is_empty());
+        let terms = |i: usize| match &ops[&id(i)] {
+            Op::Sum(ts) => ts.clone(),
+            _ => panic!("not a sum"),
+        };
+        assert_eq!(terms(72), vec![t(false, 3), t(false, 70)]);
+        assert_eq!(terms(73), vec![t(false, 4), t(true, 71)]);
     }
 
     #[test]
