@@ -2,7 +2,7 @@
 //!
 //! The paper *defines* M, h and g by trace formulas (`m_ij = sum_l tr{T_i H T_j'}`); expanded
 //! symbolically and CSE'd, the Puma 560's come to about 4000 operations (SymEngine, as measured
-//! when the generator issue was written), against 549 here for M, h and g in one pass.
+//! when the generator issue was written), against 535 here for M, h and g in one pass.
 //! So, as SYMORO does, the recursions themselves are evaluated on symbols: Newton-Euler (in the
 //! joint frames of [`crate::chain`], about their origins) gives h with `qdd = 0, g = 0`, the
 //! joint torques and the joint wrenches; the gravity terms come from composite first moments (in

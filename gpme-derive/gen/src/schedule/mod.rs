@@ -14,7 +14,7 @@ use crate::num::Num;
 use std::collections::{HashMap, HashSet};
 
 mod factor;
-mod pair_counts;
+mod pairs;
 mod share;
 mod signs;
 

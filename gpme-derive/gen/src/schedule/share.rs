@@ -14,10 +14,11 @@
 //! rounding of a reordered product or sum; the property tests compare the emitted code with the
 //! numeric path on random states.
 
-use super::pair_counts::PairCounts;
+use super::pairs::{take_pair, PairCounts};
 use super::Op;
 use crate::expr::Id;
 use crate::num::Num;
+use std::collections::hash_map::Entry;
 use std::collections::HashMap;
 
 /// A product's factors, each repeated by its power, sorted, with its coefficient (its magnitude;
@@ -149,20 +150,30 @@ pub(super) fn sums(ops: &mut HashMap<Id, Op>, next_id: usize) -> Vec<(Id, Op)> {
             }
         }
     }
-    // A pair in one sum only is not worth a new addition, but one already scheduled as a
-    // two-term sum costs nothing to read (`x64 + x65 + x83` beside `x66 = x64 + x65`).
-    for k in 0..terms.len() {
-        let mut read = true;
-        while read {
-            read = false;
-            for pair in term_pairs(&terms[k]) {
-                let Some(&found) = known.get(&pair) else { continue };
-                if found.0 != owners[k] && read_pair(&mut terms[k], pair, found) {
-                    if let [(x0, n0), (x1, n1)] = terms[k][..] {
-                        known.entry((x0, x1, n0 != n1)).or_insert((owners[k], n0));
+    // A pair that only one sum holds is not worth a new addition, but one already scheduled as
+    // a two-term sum costs nothing to read (in the paper arm's `terms`, `a + b + c` stood beside
+    // `d = a + b`). A sum brought down to two terms here is such a pair for the others, so the
+    // sums are read again while that happens. (`known` never offers a sum itself: a sum enters
+    // it at two terms, when it has no pairs left.)
+    let mut grew = true;
+    while grew {
+        grew = false;
+        for k in 0..terms.len() {
+            let mut read = true;
+            while read {
+                read = false;
+                for pair in term_pairs(&terms[k]) {
+                    let Some(&found) = known.get(&pair) else { continue };
+                    if read_pair(&mut terms[k], pair, found) {
+                        if let [(x0, n0), (x1, n1)] = terms[k][..] {
+                            if let Entry::Vacant(e) = known.entry((x0, x1, n0 != n1)) {
+                                e.insert((owners[k], n0));
+                                grew = true;
+                            }
+                        }
+                        read = true;
+                        break;
                     }
-                    read = true;
-                    break;
                 }
             }
         }
@@ -259,26 +270,6 @@ fn term_pairs(t: &Terms) -> Vec<(Id, Id, bool)> {
     out.sort();
     out.dedup();
     out
-}
-
-/// Removes one `x` and one `y` from `m` (sorted); false, leaving `m` alone, unless both are in it.
-fn take_pair(m: &mut Monomial, x: Id, y: Id) -> bool {
-    let Some(i) = m.iter().position(|&f| f == x) else { return false };
-    let j = if x == y {
-        i + 1
-    } else {
-        match m.iter().position(|&f| f == y) {
-            Some(j) => j,
-            None => return false,
-        }
-    };
-    if j >= m.len() || m[j] != y {
-        return false;
-    }
-    let (lo, hi) = if i < j { (i, j) } else { (j, i) };
-    m.remove(hi);
-    m.remove(lo);
-    true
 }
 
 #[cfg(test)]
@@ -415,6 +406,26 @@ mod tests {
         };
         assert_eq!(terms(72), vec![t(false, 3), t(false, 70)]);
         assert_eq!(terms(73), vec![t(false, 4), t(true, 71)]);
+    }
+
+    /// A scheduled sum read with its sign (`80 = -a + b` in `a - b + c` is `c - 80`), and a sum
+    /// that the pass brings down to two terms read in turn by a sum before it (`82 = c - 80 + d`
+    /// once 81 is `c - 80`): `d + 81`.
+    #[test]
+    fn a_read_pair_keeps_its_sign_and_a_sum_brought_to_two_terms_is_read_in_turn() {
+        let t = |neg: bool, i: usize| (neg, id(i));
+        let mut ops = HashMap::from([
+            (id(80), Op::Sum(vec![t(true, 1), t(false, 2)])),
+            (id(81), Op::Sum(vec![t(false, 1), t(true, 2), t(false, 3)])),
+            (id(79), Op::Sum(vec![t(false, 3), t(true, 80), t(false, 4)])),
+        ]);
+        assert!(sums(&mut ops, 100).is_empty());
+        let terms = |i: usize| match &ops[&id(i)] {
+            Op::Sum(ts) => ts.clone(),
+            _ => panic!("not a sum"),
+        };
+        assert_eq!(terms(81), vec![t(false, 3), t(true, 80)]);
+        assert_eq!(terms(79), vec![t(false, 4), t(false, 81)]);
     }
 
     #[test]

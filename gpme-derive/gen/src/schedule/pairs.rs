@@ -1,5 +1,7 @@
-//! Counts of the pairs that [`super::share`] regroups, kept up to date as it goes.
+//! The pairs that [`super::share`] regroups: how many products or sums hold each, kept up to
+//! date as it goes, and a pair taken out of a product.
 
+use crate::expr::Id;
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap};
 use std::hash::Hash;
@@ -62,4 +64,24 @@ impl<K: Copy + Ord + Hash> PairCounts<K> {
         items.dedup();
         items
     }
+}
+
+/// Removes one `x` and one `y` from `m` (sorted); false, leaving `m` alone, unless both are in it.
+pub(super) fn take_pair(m: &mut Vec<Id>, x: Id, y: Id) -> bool {
+    let Some(i) = m.iter().position(|&f| f == x) else { return false };
+    let j = if x == y {
+        i + 1
+    } else {
+        match m.iter().position(|&f| f == y) {
+            Some(j) => j,
+            None => return false,
+        }
+    };
+    if j >= m.len() || m[j] != y {
+        return false;
+    }
+    let (lo, hi) = if i < j { (i, j) } else { (j, i) };
+    m.remove(hi);
+    m.remove(lo);
+    true
 }
