@@ -296,6 +296,13 @@ mod tests {
         }
     }
 
+    fn terms(op: &Op) -> Vec<(bool, Id)> {
+        match op {
+            Op::Sum(ts) => ts.clone(),
+            _ => panic!("not a sum"),
+        }
+    }
+
     #[test]
     fn a_sub_product_is_computed_once() {
         // 10 = c0*c2, 11 = c0*c2*c3, 12 = 3*c0*c2*c3: 1 + 2 + 3 muls flat, 1 + 1 + 1 shared.
@@ -359,10 +366,7 @@ mod tests {
         let made = sums(&mut ops, 100);
         assert_eq!(made.len(), 1);
         assert!(matches!(&made[0].1, Op::Sum(ts) if ts == &vec![t(false, 1), t(false, 2)]));
-        let terms = |i: usize| match &ops[&id(i)] {
-            Op::Sum(ts) => ts.clone(),
-            _ => panic!("not a sum"),
-        };
+        let terms = |i: usize| terms(&ops[&id(i)]);
         assert_eq!(terms(30), vec![t(false, 3), t(false, 100)]);
         assert_eq!(terms(31), vec![t(false, 4), t(true, 100)]);
         assert_eq!(terms(32), vec![t(false, 100), t(true, 5)]);
@@ -380,10 +384,7 @@ mod tests {
         ]);
         let made = sums(&mut ops, 100);
         assert!(made.is_empty(), "{made:?}");
-        let terms = |i: usize| match &ops[&id(i)] {
-            Op::Sum(ts) => ts.clone(),
-            _ => panic!("not a sum"),
-        };
+        let terms = |i: usize| terms(&ops[&id(i)]);
         assert_eq!(terms(61), vec![t(false, 3), t(true, 60)]);
         assert_eq!(terms(62), vec![t(false, 4)]);
     }
@@ -400,16 +401,13 @@ mod tests {
             (id(73), Op::Sum(vec![t(true, 1), t(false, 2), t(false, 4)])),
         ]);
         assert!(sums(&mut ops, 100).is_empty());
-        let terms = |i: usize| match &ops[&id(i)] {
-            Op::Sum(ts) => ts.clone(),
-            _ => panic!("not a sum"),
-        };
+        let terms = |i: usize| terms(&ops[&id(i)]);
         assert_eq!(terms(72), vec![t(false, 3), t(false, 70)]);
         assert_eq!(terms(73), vec![t(false, 4), t(true, 71)]);
     }
 
     /// A scheduled sum read with its sign (`80 = -a + b` in `a - b + c` is `c - 80`), and a sum
-    /// that the pass brings down to two terms read in turn by a sum before it (`82 = c - 80 + d`
+    /// that the pass brings down to two terms read in turn by a sum before it (`79 = c - 80 + d`
     /// once 81 is `c - 80`): `d + 81`.
     #[test]
     fn a_read_pair_keeps_its_sign_and_a_sum_brought_to_two_terms_is_read_in_turn() {
@@ -420,10 +418,7 @@ mod tests {
             (id(79), Op::Sum(vec![t(false, 3), t(true, 80), t(false, 4)])),
         ]);
         assert!(sums(&mut ops, 100).is_empty());
-        let terms = |i: usize| match &ops[&id(i)] {
-            Op::Sum(ts) => ts.clone(),
-            _ => panic!("not a sum"),
-        };
+        let terms = |i: usize| terms(&ops[&id(i)]);
         assert_eq!(terms(81), vec![t(false, 3), t(true, 80)]);
         assert_eq!(terms(79), vec![t(false, 4), t(false, 81)]);
     }
