@@ -186,11 +186,6 @@ impl<const N: usize> Ldlt<N> {
         }
     }
 
-    /// `L` below its diagonal (zero on and above it).
-    pub(crate) fn lower(&self) -> &[[f64; N]; N] {
-        &self.l
-    }
-
     /// `1 / P`.
     pub(crate) fn inverse_pivots(&self) -> &[f64; N] {
         &self.inv_pivot

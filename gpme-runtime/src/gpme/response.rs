@@ -1,7 +1,6 @@
 //! A solve of eq. (12) as an affine map of the forces, for the friction loop's Newton method.
 
 use super::{dot, Bias, Gpme};
-#[cfg(doc)]
 use crate::linalg::Ldlt;
 use crate::model::FixedSplit;
 #[cfg(doc)]
@@ -21,11 +20,11 @@ pub struct Response<const N: usize, const M: usize> {
     /// `P^-1`, the first `N - M` entries.
     pub inv_pivot: [f64; N],
     /// What `B` is made of, for [`Response::reduce_row`]: the split, `D` ([`Projected::d`]) and
-    /// `L` below its diagonal. `B` twice, as `b` and as its factors: a caller that changes `b`
-    /// changes what [`Response::qdd_for`] and [`Response::reduce`] see, not this.
+    /// the factorisation of `T' M T`. `B` twice, as `b` and as its factors: a caller that changes
+    /// `b` changes what [`Response::qdd_for`] and [`Response::reduce`] see, not this.
     pub(crate) split: FixedSplit<N, M>,
     pub(crate) d: [[f64; N]; M],
-    pub(crate) l: [[f64; N]; N],
+    pub(crate) reduced: Ldlt<N>,
 }
 
 impl<const N: usize, const M: usize> Response<N, M> {
@@ -56,11 +55,7 @@ impl<const N: usize, const M: usize> Response<N, M> {
             }
             x[r] = s;
         }
-        for r in 0..n {
-            for k in 0..r {
-                x[r] -= self.l[r][k] * x[k];
-            }
-        }
+        self.reduced.forward_first(&mut x, n);
         x
     }
 
@@ -109,7 +104,7 @@ impl<const N: usize, const M: usize> Gpme<'_, N, M> {
             inv_pivot: *self.reduced.inverse_pivots(),
             split: self.split,
             d: p.d,
-            l: *self.reduced.lower(),
+            reduced: self.reduced,
         }
     }
 }

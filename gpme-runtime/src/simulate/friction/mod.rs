@@ -84,13 +84,14 @@ mod tests {
         for j in 0..N {
             (map.f0[j][0], map.f1[j][0]) = (f0[j], f1[j]);
         }
+        let identity: [[f64; N]; N] = core::array::from_fn(|r| core::array::from_fn(|k| f64::from(u8::from(r == k))));
         let response = Response::<N, 0> {
             qdd: [0.0; N],
-            b: core::array::from_fn(|r| core::array::from_fn(|k| f64::from(u8::from(r == k)))),
+            b: identity,
             inv_pivot: [1.0; N],
             split: crate::model::fixed_split::<N, 0>(&core::array::from_fn::<usize, N, _>(|k| k), &[]).unwrap(),
             d: [],
-            l: [[0.0; N]; N],
+            reduced: crate::linalg::Ldlt::new_partial(&identity, N).unwrap(),
         };
         let lugre =
             LuGre { mu_s: 0.0, mu_k: 0.0, sigma0: 0.0, sigma1: 0.0, sigma2: 0.0, stribeck_velocity: 1.0, lever: 1.0 };
