@@ -202,6 +202,40 @@ fn a_recorder_that_wants_no_samples_gets_none_and_the_same_run() {
     assert_eq!(with, without);
 }
 
+/// A run tells its recorder once, before the first sample, how many it will record, and a
+/// `VecRecorder` takes exactly that much room: 101 samples, where doubling would leave room for 128.
+/// Its point motion is one series a point, sample by sample.
+#[test]
+fn a_run_reserves_its_samples_once_and_the_recorder_sizes_to_them() {
+    #[derive(Default)]
+    struct Told(Vec<(usize, usize)>, usize);
+    impl gpme::runtime::Recorder<4, 2> for Told {
+        fn record(&mut self, _: &dyn Model<4, 2>, _: &gpme::runtime::Sample<4, 2>) {
+            self.1 += 1;
+        }
+        fn reserve(&mut self, _: &dyn Model<4, 2>, samples: usize) {
+            self.0.push((self.1, samples));
+        }
+    }
+    let setup = paper_setup().unwrap();
+    let model = paper_4link::Model::default();
+    let problem = Problem { model: &model, drives: setup.drives, friction: Some(setup.lugre), extra: () };
+    let settings = Settings { t_end: 0.01, ..setup.settings };
+    let mut told = Told::default();
+    Simulation::<4, 2>::new(settings).run(&problem, setup.initial, &mut told).unwrap();
+    assert_eq!((told.0, told.1), (vec![(0, 101)], 101));
+    let mut rec = VecRecorder::default();
+    Simulation::<4, 2>::new(settings).run(&problem, setup.initial, &mut rec).unwrap();
+    assert_eq!((rec.samples.len(), rec.samples.capacity()), (101, 101));
+    assert_eq!(rec.points.len(), model.info().points.len());
+    for (k, series) in rec.points.iter().enumerate() {
+        assert_eq!((series.len(), series.capacity()), (101, 101));
+        for (i, p) in series.iter().enumerate() {
+            assert_eq!(*p, rec.samples[i].point(&model, k));
+        }
+    }
+}
+
 /// What an RK4 stage computes (`Simulation::stage`) is what `evaluate` computes, bit for bit (the
 /// sign of a zero included), with the same statistics and the same warm start left for the next
 /// stage: with friction, and without, where `stage` runs a copy of its own and `evaluate` the

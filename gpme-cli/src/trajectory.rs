@@ -48,7 +48,9 @@ impl Trajectory {
         };
         let n_points = info.points.len();
         let axes = |f: &dyn Fn(&gpme::runtime::PointMotion) -> [f64; 3], k: usize| -> [Vec<f64>; 3] {
-            std::array::from_fn(|a| r.points.iter().map(|p| f(&p[k])[a]).collect())
+            // (A run that stopped before its first sample left no series.)
+            let series = r.points.get(k).map_or(&[][..], Vec::as_slice);
+            std::array::from_fn(|a| series.iter().map(|p| f(p)[a]).collect())
         };
         Trajectory {
             coordinates: info.coordinates.iter().map(|c| c.to_string()).collect(),

@@ -124,6 +124,12 @@ pub struct PointMotion {
 pub trait Recorder<const N: usize, const M: usize> {
     fn record(&mut self, model: &dyn Model<N, M>, sample: &Sample<N, M>);
 
+    /// Called by [`crate::Simulation::run`] before its first sample, with the number of samples
+    /// it will record if it reaches its end, so that a recorder that keeps them allocates once.
+    fn reserve(&mut self, model: &dyn Model<N, M>, samples: usize) {
+        let _ = (model, samples);
+    }
+
     /// Whether [`Recorder::record`] reads its samples. A recorder that does not is handed none,
     /// so the run skips what only samples need (multipliers, powers, residuals, energies: about
     /// 15 % of a frictionless step of the paper's model), and with it the check that `A A'` is
@@ -147,16 +153,40 @@ impl<const N: usize, const M: usize> Recorder<N, M> for () {
 #[derive(Clone, Debug, Default)]
 pub struct VecRecorder<const N: usize, const M: usize> {
     pub samples: Vec<Sample<N, M>>,
-    /// `points[i][k]`: point `k` at sample `i`.
+    /// `points[k][i]`: point `k` at sample `i`, one series a point (the layout its readers
+    /// want, and no allocation a sample).
     pub points: Vec<Vec<PointMotion>>,
+}
+
+#[cfg(feature = "std")]
+impl<const N: usize, const M: usize> VecRecorder<N, M> {
+    fn columns(&mut self, model: &dyn Model<N, M>) {
+        let n_points = model.info().points.len();
+        if self.points.len() < n_points {
+            self.points.resize_with(n_points, Vec::new);
+        }
+    }
 }
 
 #[cfg(feature = "std")]
 impl<const N: usize, const M: usize> Recorder<N, M> for VecRecorder<N, M> {
     fn record(&mut self, model: &dyn Model<N, M>, sample: &Sample<N, M>) {
-        let n_points = model.info().points.len();
-        self.points.push((0..n_points).map(|k| sample.point(model, k)).collect());
+        self.columns(model);
+        for (k, series) in self.points.iter_mut().enumerate().take(model.info().points.len()) {
+            series.push(sample.point(model, k));
+        }
         self.samples.push(*sample);
+    }
+
+    /// The run's samples fill vectors sized once. Grown by doubling, with a vector of points
+    /// for every sample, their copies (the C library's `realloc` copies blocks below its adaptive
+    /// mmap threshold) and allocations were 6 % of a sweep's instructions (BENCHMARKS.md).
+    fn reserve(&mut self, model: &dyn Model<N, M>, samples: usize) {
+        self.columns(model);
+        self.samples.reserve(samples);
+        for series in &mut self.points {
+            series.reserve(samples);
+        }
     }
 }
 

@@ -7,6 +7,7 @@ pub mod eval;
 pub mod fastest;
 pub mod list;
 pub mod patterns;
+mod progress;
 pub mod simulate;
 pub mod sweep;
 pub mod track;

@@ -2,17 +2,16 @@
 //! cases, analyse them, and (for `check`) judge them against limits.
 
 use std::io::IsTerminal;
-use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::Mutex;
 use std::time::Instant;
 
 use gpme::runtime::{
-    consistent_initial_state, Drive, JointKind, Model, ModelInfo, Problem, Profile, Recorder, Sample, Simulation,
-    Stabilization, VecRecorder,
+    consistent_initial_state, Drive, JointKind, Model, ModelInfo, Problem, Profile, Simulation, Stabilization,
+    VecRecorder,
 };
 use gpme::runtime::{Settings, TimeLaw};
 use rayon::prelude::*;
 
+use super::progress::{Bar, Progress};
 use crate::analysis::{feasibility, vibration};
 use crate::limits::{Limits, Violation};
 use crate::model_file::{FrictionChoice, ModelFile, Setup};
@@ -71,70 +70,6 @@ impl Options {
             swap_mu: false,
             modes: true,
         }
-    }
-}
-
-/// The progress of a study's cases, which run at the same time: one bar for all of them, at
-/// the time the slowest has reached, drawn by whichever case records when a redraw is due.
-struct Bar {
-    /// Each case's time reached, as `f64` bits.
-    reached: Vec<AtomicU64>,
-    t_end: f64,
-    start: Instant,
-    enabled: bool,
-    /// Whether the bar is on screen, and when it was last drawn (s since `start`).
-    drawn: Mutex<(bool, f64)>,
-}
-
-impl Bar {
-    fn new(cases: usize, t_end: f64, enabled: bool) -> Bar {
-        let reached = (0..cases).map(|_| AtomicU64::new(0f64.to_bits())).collect();
-        Bar { reached, t_end, start: Instant::now(), enabled, drawn: Mutex::new((false, 0.0)) }
-    }
-
-    fn reach(&self, case: usize, t: f64) {
-        if !self.enabled {
-            return;
-        }
-        self.reached[case].store(t.to_bits(), Ordering::Relaxed);
-        let Ok(mut drawn) = self.drawn.try_lock() else { return };
-        let el = self.start.elapsed().as_secs_f64();
-        let t = self.reached.iter().map(|r| f64::from_bits(r.load(Ordering::Relaxed))).fold(f64::INFINITY, f64::min);
-        // Only once the study has taken 0.25 s and is expected to take over a second in all.
-        let expected = if t > 0.0 { el * self.t_end / t } else { 0.0 };
-        if el > 0.25 && expected > 1.0 && el - drawn.1 > 0.1 {
-            let frac = (t / self.t_end).clamp(0.0, 1.0);
-            let filled = (frac * 30.0) as usize;
-            eprint!("\r  [{}{}] {:5.1}%  t = {:.3} s", "#".repeat(filled), " ".repeat(30 - filled), frac * 100.0, t);
-            *drawn = (true, el);
-        }
-    }
-
-    /// A case that stopped early no longer holds the bar back.
-    fn finish(&self, case: usize) {
-        self.reached[case].store(self.t_end.to_bits(), Ordering::Relaxed);
-    }
-}
-
-impl Drop for Bar {
-    fn drop(&mut self) {
-        if self.drawn.get_mut().is_ok_and(|d| d.0) {
-            eprint!("\r{}\r", " ".repeat(60));
-        }
-    }
-}
-
-/// Passes every sample on, and tells the bar how far case `case` has come.
-struct Progress<'a, R> {
-    inner: &'a mut R,
-    bar: &'a Bar,
-    case: usize,
-}
-
-impl<const N: usize, const M: usize, R: Recorder<N, M>> Recorder<N, M> for Progress<'_, R> {
-    fn record(&mut self, model: &dyn Model<N, M>, s: &Sample<N, M>) {
-        self.inner.record(model, s);
-        self.bar.reach(self.case, s.t);
     }
 }
 

@@ -167,6 +167,10 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         let (full, last_step) = step_plan(t_end - t0, h);
         let mut s = initial;
         let n = full + usize::from(last_step.is_some());
+        if recorder.wants_samples() {
+            // A sample at each step's start and one at the end.
+            recorder.reserve(p.model, n + 1);
+        }
         for k in 0..n {
             // The sample at `s` is recorded as soon as its right-hand side is known, so that a
             // failure later in the step leaves the recorder ending at `s`, the error's `last`.
