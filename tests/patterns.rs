@@ -104,7 +104,7 @@ fn path_error<const N: usize, const M: usize, Mo: Model<N, M>>(
     let mut worst = 0.0f64;
     for (i, s) in rec.samples.iter().enumerate() {
         let at = p.position(&law.at(s.t).s);
-        let e = rec.points[k][i].position;
+        let e = rec.point_series[k][i].position;
         let _ = model;
         for &r in components {
             worst = worst.max((e[r] - at[r]).abs());
@@ -212,7 +212,7 @@ const PAPER_DRIVES: [Drive; 4] = [Drive::Constant(20.0), Drive::None, Drive::Non
 
 /// The largest path-only residual of the tip over the run.
 fn off_path<const N: usize, const M: usize>(rec: &VecRecorder<N, M>, p: &Pattern<f64>) -> f64 {
-    rec.points[0]
+    rec.point_series[0]
         .iter()
         .map(|pt| p.on_path(&pt.position).iter().fold(0.0f64, |m, r| m.max(r.abs())))
         .fold(0.0, f64::max)
@@ -247,7 +247,7 @@ fn path_only_patterns_keep_the_point_on_the_curve() {
     for (p, rec) in &cases {
         let err = off_path(rec, p);
         // The point moved along the curve: a run that stands still would pass trivially.
-        let (first, last) = (rec.points[0][0].position, rec.points[0].last().unwrap().position);
+        let (first, last) = (rec.point_series[0][0].position, rec.point_series[0].last().unwrap().position);
         let travel = (0..3).map(|r| (last[r] - first[r]).powi(2)).sum::<f64>().sqrt();
         eprintln!("{:?}: off the curve by {err:e}, travelled {travel} m", p.shape());
         assert!(err < 1e-9, "{:?}: {err:e}", p.shape());
@@ -291,7 +291,7 @@ fn every_time_law_is_followed() {
             assert_eq!((law.kind(), law.duration()), (kind, duration));
             let rec = run(&model, [-0.26, 1.49], [Drive::None; 2], 1.0);
             let err = path_error(&model, &rec, 0, &line, law, &[0, 1]);
-            let end = *rec.points[0].last().unwrap();
+            let end = *rec.point_series[0].last().unwrap();
             eprintln!("{kind}, T = {duration}: path error {err:e}");
             assert!(err < 1e-9, "{kind}: path error {err:e}");
             assert!(
@@ -330,7 +330,7 @@ fn timed_helix_with_the_tool_held() {
 /// `tool_axis`) off the vertical over a run.
 fn tool_tilt<const M: usize>(rec: &VecRecorder<6, M>) -> f64 {
     let mut worst = 0.0f64;
-    for (o, a) in rec.points[1].iter().zip(&rec.points[2]) {
+    for (o, a) in rec.point_series[1].iter().zip(&rec.point_series[2]) {
         let (o, a) = (o.position, a.position);
         worst = worst.max((a[0] - o[0]).abs()).max((a[1] - o[1]).abs()).max((a[2] - o[2] + 1.0).abs());
     }

@@ -202,9 +202,10 @@ fn a_recorder_that_wants_no_samples_gets_none_and_the_same_run() {
     assert_eq!(with, without);
 }
 
-/// A run tells its recorder once, before the first sample, how many it will record, and a
-/// `VecRecorder` takes exactly that much room: 101 samples, where doubling would leave room for 128.
-/// Its point motion is one series a point, sample by sample.
+/// A run tells its recorder once, before the first sample, how many it will record (a whole
+/// number of steps, a shortened last step, no step at all), and a `VecRecorder` takes exactly that
+/// much room: 101 samples, where doubling would leave room for 128. Its point motion is one
+/// series a point, sample by sample.
 #[test]
 fn a_run_reserves_its_samples_once_and_the_recorder_sizes_to_them() {
     #[derive(Default)]
@@ -220,15 +221,18 @@ fn a_run_reserves_its_samples_once_and_the_recorder_sizes_to_them() {
     let setup = paper_setup().unwrap();
     let model = paper_4link::Model::default();
     let problem = Problem { model: &model, drives: setup.drives, friction: Some(setup.lugre), extra: () };
-    let settings = Settings { t_end: 0.01, ..setup.settings };
-    let mut told = Told::default();
-    Simulation::<4, 2>::new(settings).run(&problem, setup.initial, &mut told).unwrap();
-    assert_eq!((told.0, told.1), (vec![(0, 101)], 101));
+    let (t0, h) = (setup.initial.t, setup.settings.h);
+    for (t_end, samples) in [(t0 + 100.0 * h, 101), (t0 + 100.5 * h, 102), (t0, 1)] {
+        let mut told = Told::default();
+        Simulation::<4, 2>::new(Settings { t_end, ..setup.settings }).run(&problem, setup.initial, &mut told).unwrap();
+        assert_eq!((told.0, told.1), (vec![(0, samples)], samples), "t_end = {t_end}");
+    }
+    let settings = Settings { t_end: t0 + 100.0 * h, ..setup.settings };
     let mut rec = VecRecorder::default();
     Simulation::<4, 2>::new(settings).run(&problem, setup.initial, &mut rec).unwrap();
     assert_eq!((rec.samples.len(), rec.samples.capacity()), (101, 101));
-    assert_eq!(rec.points.len(), model.info().points.len());
-    for (k, series) in rec.points.iter().enumerate() {
+    assert_eq!(rec.point_series.len(), model.info().points.len());
+    for (k, series) in rec.point_series.iter().enumerate() {
         assert_eq!((series.len(), series.capacity()), (101, 101));
         for (i, p) in series.iter().enumerate() {
             assert_eq!(*p, rec.samples[i].point(&model, k));

@@ -48,8 +48,8 @@ impl Trajectory {
         };
         let n_points = info.points.len();
         let axes = |f: &dyn Fn(&gpme::runtime::PointMotion) -> [f64; 3], k: usize| -> [Vec<f64>; 3] {
-            // (A run that stopped before its first sample left no series.)
-            let series = r.points.get(k).map_or(&[][..], Vec::as_slice);
+            // (A recorder that saw no reservation and no sample has no series.)
+            let series = r.point_series.get(k).map_or(&[][..], Vec::as_slice);
             std::array::from_fn(|a| series.iter().map(|p| f(p)[a]).collect())
         };
         Trajectory {

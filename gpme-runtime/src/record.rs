@@ -124,8 +124,9 @@ pub struct PointMotion {
 pub trait Recorder<const N: usize, const M: usize> {
     fn record(&mut self, model: &dyn Model<N, M>, sample: &Sample<N, M>);
 
-    /// Called by [`crate::Simulation::run`] before its first sample, with the number of samples
-    /// it will record if it reaches its end, so that a recorder that keeps them allocates once.
+    /// Called by [`crate::Simulation::run`] once, before its first sample, where
+    /// [`Recorder::wants_samples`]: with the number of samples the run records if it reaches its
+    /// end (fewer if it stops early), so that a recorder that keeps them allocates once.
     fn reserve(&mut self, model: &dyn Model<N, M>, samples: usize) {
         let _ = (model, samples);
     }
@@ -153,17 +154,18 @@ impl<const N: usize, const M: usize> Recorder<N, M> for () {
 #[derive(Clone, Debug, Default)]
 pub struct VecRecorder<const N: usize, const M: usize> {
     pub samples: Vec<Sample<N, M>>,
-    /// `points[k][i]`: point `k` at sample `i`, one series a point (the layout its readers
+    /// `point_series[k][i]`: point `k` at sample `i`, one series a point (the layout its readers
     /// want, and no allocation a sample).
-    pub points: Vec<Vec<PointMotion>>,
+    pub point_series: Vec<Vec<PointMotion>>,
 }
 
 #[cfg(feature = "std")]
 impl<const N: usize, const M: usize> VecRecorder<N, M> {
+    /// A series for every point of `model` (a recorder serves one model: the series only grow).
     fn columns(&mut self, model: &dyn Model<N, M>) {
         let n_points = model.info().points.len();
-        if self.points.len() < n_points {
-            self.points.resize_with(n_points, Vec::new);
+        if self.point_series.len() < n_points {
+            self.point_series.resize_with(n_points, Vec::new);
         }
     }
 }
@@ -172,7 +174,7 @@ impl<const N: usize, const M: usize> VecRecorder<N, M> {
 impl<const N: usize, const M: usize> Recorder<N, M> for VecRecorder<N, M> {
     fn record(&mut self, model: &dyn Model<N, M>, sample: &Sample<N, M>) {
         self.columns(model);
-        for (k, series) in self.points.iter_mut().enumerate().take(model.info().points.len()) {
+        for (k, series) in self.point_series.iter_mut().enumerate().take(model.info().points.len()) {
             series.push(sample.point(model, k));
         }
         self.samples.push(*sample);
@@ -180,12 +182,12 @@ impl<const N: usize, const M: usize> Recorder<N, M> for VecRecorder<N, M> {
 
     /// The run's samples fill vectors sized once. Grown by doubling, with a vector of points
     /// for every sample, their copies (the C library's `realloc` copies blocks below its adaptive
-    /// mmap threshold) and allocations were 6 % of a sweep's instructions (BENCHMARKS.md).
+    /// mmap threshold) and allocations were about 5 % of a sweep's instructions (BENCHMARKS.md).
     fn reserve(&mut self, model: &dyn Model<N, M>, samples: usize) {
         self.columns(model);
-        self.samples.reserve(samples);
-        for series in &mut self.points {
-            series.reserve(samples);
+        self.samples.reserve_exact(samples);
+        for series in &mut self.point_series {
+            series.reserve_exact(samples);
         }
     }
 }

@@ -81,18 +81,34 @@ impl<const N: usize, const M: usize, R: Recorder<N, M> + ?Sized> Recorder<N, M> 
 #[cfg(test)]
 mod tests {
     use super::{Bar, Progress};
-    use gpme::runtime::{Recorder, VecRecorder};
+    use gpme::runtime::{Model, Recorder, Sample};
 
-    /// What the run asks of the recorder reaches the one inside: the reservation (a wrapper that
-    /// kept the default would leave the samples to grow by doubling) and whether it reads samples.
+    /// What the inner recorder was told (its reservations), and whether it wants samples.
+    struct Told(Vec<usize>, bool);
+
+    impl Recorder<4, 2> for Told {
+        fn record(&mut self, _: &dyn Model<4, 2>, _: &Sample<4, 2>) {}
+        fn reserve(&mut self, _: &dyn Model<4, 2>, samples: usize) {
+            self.0.push(samples);
+        }
+        fn wants_samples(&self) -> bool {
+            self.1
+        }
+    }
+
+    /// What the run asks of the recorder reaches the one inside: the reservation, exactly (a
+    /// wrapper that kept the default would leave the samples to grow by doubling), and whether it
+    /// reads samples.
     #[test]
     fn progress_passes_the_reservation_and_the_wish_for_samples_on() {
         let model = gpme_models::paper_4link::Model::default();
         let bar = Bar::new(1, 1.0, false);
-        let mut rec = VecRecorder::<4, 2>::default();
-        Progress { inner: &mut rec, bar: &bar, case: 0 }.reserve(&model, 1001);
-        assert!(rec.samples.capacity() >= 1001 && rec.points.len() == 1 && rec.points[0].capacity() >= 1001);
-        let wants = |inner: &mut dyn Recorder<4, 2>| Progress { inner, bar: &bar, case: 0 }.wants_samples();
-        assert!(wants(&mut VecRecorder::<4, 2>::default()) && !wants(&mut ()));
+        for wants in [true, false] {
+            let mut told = Told(Vec::new(), wants);
+            let mut progress = Progress { inner: &mut told, bar: &bar, case: 0 };
+            assert_eq!(progress.wants_samples(), wants);
+            progress.reserve(&model, 1001);
+            assert_eq!(told.0, vec![1001]);
+        }
     }
 }

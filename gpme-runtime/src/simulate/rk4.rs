@@ -169,7 +169,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         let n = full + usize::from(last_step.is_some());
         if recorder.wants_samples() {
             // A sample at each step's start and one at the end.
-            recorder.reserve(p.model, n + 1);
+            recorder.reserve(p.model, n.saturating_add(1));
         }
         for k in 0..n {
             // The sample at `s` is recorded as soon as its right-hand side is known, so that a
