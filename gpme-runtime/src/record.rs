@@ -162,7 +162,7 @@ pub struct VecRecorder<const N: usize, const M: usize> {
 #[cfg(feature = "std")]
 impl<const N: usize, const M: usize> VecRecorder<N, M> {
     /// A series for every point of `model` (a recorder serves one model: the series only grow).
-    fn columns(&mut self, model: &dyn Model<N, M>) {
+    fn grow_series(&mut self, model: &dyn Model<N, M>) {
         let n_points = model.info().points.len();
         if self.point_series.len() < n_points {
             self.point_series.resize_with(n_points, Vec::new);
@@ -173,7 +173,7 @@ impl<const N: usize, const M: usize> VecRecorder<N, M> {
 #[cfg(feature = "std")]
 impl<const N: usize, const M: usize> Recorder<N, M> for VecRecorder<N, M> {
     fn record(&mut self, model: &dyn Model<N, M>, sample: &Sample<N, M>) {
-        self.columns(model);
+        self.grow_series(model);
         for (k, series) in self.point_series.iter_mut().enumerate().take(model.info().points.len()) {
             series.push(sample.point(model, k));
         }
@@ -184,7 +184,7 @@ impl<const N: usize, const M: usize> Recorder<N, M> for VecRecorder<N, M> {
     /// for every sample, their copies (the C library's `realloc` copies blocks below its adaptive
     /// mmap threshold) and allocations were about 5 % of a sweep's instructions (BENCHMARKS.md).
     fn reserve(&mut self, model: &dyn Model<N, M>, samples: usize) {
-        self.columns(model);
+        self.grow_series(model);
         self.samples.reserve_exact(samples);
         for series in &mut self.point_series {
             series.reserve_exact(samples);
