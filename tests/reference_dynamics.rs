@@ -128,7 +128,7 @@ fn within_factor(x: f64, quoted: f64, f: f64) -> bool {
 
 /// The README's reference-dynamics figures, each in a window around the quoted value:
 /// "Largest |Phi|: 4.3e-11 without friction and 1.8e-11 with it, unstabilised; 1e-12 with
-/// projection", "At most 3 friction iterations per stage (2.17 on average ...), and no stage
+/// projection", "At most 2 friction iterations per stage (1.22 on average ...), and no stage
 /// handed from Newton's method to the fixed-point loop", "Halving h changes q(1 s) by 1.6e-8
 /// without friction and 5.3e-8 with it".
 #[test]
@@ -149,9 +149,9 @@ fn paper_study_reproduces_the_readme_figures() {
         assert!(s.max_phi_dot < 1e-9, "friction {friction}: max |dPhi/dt| {:e}", s.max_phi_dot);
         if friction {
             let n = case.max_friction_iterations;
-            assert!((2..=3).contains(&n), "{n} friction iterations per stage");
+            assert_eq!(n, 2, "friction iterations per stage");
             let mean = case.mean_friction_iterations;
-            assert!((mean - 2.17).abs() < 0.01, "{mean} friction iterations per stage on average");
+            assert!((mean - 1.22).abs() < 0.01, "{mean} friction iterations per stage on average");
             assert_eq!(case.friction_fallbacks, 0, "Newton's method gave up in some stages");
         } else {
             assert_eq!(case.max_friction_iterations, 0);
@@ -307,8 +307,8 @@ fn a_friction_cap_reached_while_converging_is_reported_as_slow_not_divergent() {
 
 /// Newton's method and the fixed-point loop stop at the same tolerance on the same fixed point:
 /// at states of the paper's run, from the same (cold) start, they agree on `qdd` and the normal
-/// forces, and over the run on the end state; Newton takes at most 3 iterations a stage against
-/// the fixed point's 7, never more at the sampled states, under 60 % of them in all, and never
+/// forces, and over the run on the end state; Newton takes at most 2 iterations a stage against
+/// the fixed point's 7, never more at the sampled states, under 45 % of them in all, and never
 /// hands a stage of the run to the fixed-point loop.
 #[test]
 fn newton_and_the_fixed_point_find_the_same_friction() {
@@ -322,7 +322,7 @@ fn newton_and_the_fixed_point_find_the_same_friction() {
     let apart = rel_diff(&[a.q, a.qd, a.z].concat(), &[b.q, b.qd, b.z].concat());
     eprintln!("Newton vs fixed point: end states {apart:.1e} apart");
     assert!(apart < 1e-9, "{a:?} vs {b:?}");
-    assert_eq!((newton.max_friction_iterations, fixed.max_friction_iterations), (3, 7));
+    assert_eq!((newton.max_friction_iterations, fixed.max_friction_iterations), (2, 7));
     assert_eq!((newton.friction_fallbacks, fixed.friction_fallbacks), (0, 0));
     let mut iterations = (0, 0);
     for x in newton.recorder.samples.iter().step_by(250) {
@@ -337,8 +337,9 @@ fn newton_and_the_fixed_point_find_the_same_friction() {
         iterations = (iterations.0 + n.friction_iterations, iterations.1 + f.friction_iterations);
     }
     eprintln!("iterations from a cold start, Newton vs fixed point: {iterations:?}");
-    // 149 against 273 when written: Newton takes under 60 % of the fixed point's iterations.
-    assert!(5 * iterations.0 < 3 * iterations.1, "{iterations:?}");
+    // 109 against 273 when written (149 before Newton skipped its confirming evaluations):
+    // Newton takes under 45 % of the fixed point's iterations.
+    assert!(20 * iterations.0 < 9 * iterations.1, "{iterations:?}");
 }
 
 /// A stage runs one of two copies, for the x86-64 baseline or, where the processor has it, for

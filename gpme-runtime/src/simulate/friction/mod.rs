@@ -7,7 +7,7 @@
 //!
 //! | file | what |
 //! |---|---|
-//! | `newton.rs` | Newton's method on `f_n`, where eq. (12) is projected: 2 or 3 evaluations |
+//! | `newton.rs` | Newton's method on `f_n`, where eq. (12) is projected: 1 or 2 evaluations |
 //! | `fixed_point.rs` | substitution with Aitken relaxation: every form, and Newton's fallback |
 
 mod fixed_point;

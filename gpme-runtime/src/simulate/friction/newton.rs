@@ -10,8 +10,12 @@
 //! and computes `f_n` beside, for the tolerance and the friction it returns. From the warm start
 //! the first change is 3e-7 to 9e-5 at the median of an RK4 stage, up to 2e-3 in fast transients
 //! of the bristle state (BENCHMARKS.md), and the map is nearly linear (`|r|` curves only across
-//! `r`), so the second or third evaluation meets the tolerance where substitution, contracting by
-//! about 0.1, needs four or five even with Aitken's relaxation.
+//! `r`), so the step from the first or second evaluation lands within the tolerance where
+//! substitution, contracting by about 0.1, needs four or five evaluations even with Aitken's
+//! relaxation. That the step landed is known without evaluating there ([`certified`]): the next
+//! evaluation's change is bounded by the norm's curvature across `r`, and where the bound is within
+//! the tolerance the loop stops at the step, one evaluation sooner (its square roots and
+//! divisions were what the stage's exit waited on: BENCHMARKS.md).
 
 use super::super::{finite, Settings};
 use super::{ForceMap, Resolved};
@@ -19,8 +23,8 @@ use crate::gpme::{dot, Response};
 use crate::linalg::{Lu, PIVOT_TOLERANCE};
 use crate::lugre::LuGre;
 
-/// Evaluations Newton gets before the fixed-point loop takes over: converging, it needs two or
-/// three from the warm start.
+/// Evaluations Newton gets before the fixed-point loop takes over: converging, it needs one or
+/// two from the warm start (and a step certified after the last, [`certified`]).
 const NEWTON_EVALUATIONS: usize = 6;
 
 /// The fixed point, or the number of evaluations spent when Newton gives up: a normal force is
@@ -134,8 +138,59 @@ pub(super) fn resolve<const N: usize, const M: usize>(
         for r in 0..n {
             y[r] += z[r];
         }
+        if evaluation < limit
+            && certified(&reaction, &squared, &f_new, &fb, &z, n, &normal, settings.friction_tolerance)
+        {
+            let mut friction = [0.0; N];
+            for j in 0..N {
+                friction[j] = lugre[j].force(mu[j], normal[j]);
+            }
+            let qdd = response.qdd_for(&y);
+            return Ok(Resolved { qdd, friction, normal_force: normal, iterations: evaluation, fell_back: false });
+        }
     }
     Err(limit)
+}
+
+/// Whether the next evaluation would meet the tolerance, known without it: the step moves
+/// reaction `r_j` by `delta_j = F_j z`, and the Newton iterate is `|r_j| + r_j' delta_j / |r_j|`,
+/// the norm linearised at `r_j`. The norm is convex, so the next evaluation's `|r_j + delta_j|` is
+/// at least that, and exceeds it by exactly `|delta_perp|^2 / (|r_j + delta_j| + |r_j| + r_j'
+/// delta_j / |r_j|)`, with `|delta_perp| = |r_j x delta_j| / |r_j|` the part of the step across
+/// `r_j`; where `|delta_j| <= |r_j| / 2` the denominator is at least `|r_j|`, so the excess is at
+/// most `(r_j x delta_j)^2 / |r_j|^3`. Where that is within `tol (1 + f_n_j)` at every joint, the
+/// next change would be too (it divides by `1 + |r_j + delta_j|`, no less), and the iterate is
+/// the fixed point the evaluation would confirm. Multiplications only (no square root or
+/// division); a NaN fails the comparisons. Checked only where the loop has an evaluation left
+/// (`evaluation < limit`), so that it replaces exactly the evaluation it makes unnecessary.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn certified<const N: usize>(
+    reaction: &[[f64; 2]; N],
+    squared: &[f64; N],
+    length: &[f64; N],
+    fb: &[[[f64; N]; 2]; N],
+    z: &[f64; N],
+    n: usize,
+    normal: &[f64; N],
+    tolerance: f64,
+) -> bool {
+    let mut certified = true;
+    for j in 0..N {
+        let (mut dx, mut dy) = (0.0, 0.0);
+        for r in 0..n {
+            dx += fb[j][0][r] * z[r];
+            dy += fb[j][1][r] * z[r];
+        }
+        let cross = reaction[j][0] * dy - reaction[j][1] * dx;
+        let small = 4.0 * (dx * dx + dy * dy) <= squared[j];
+        let excess = cross * cross <= tolerance * (1.0 + normal[j]) * squared[j] * length[j];
+        // With `|delta_j| <= |r_j| / 2` the iterate is at most `1.5 |r_j|`: this refuses one whose
+        // sum overflowed (which the excess's test, multiplying by it, would pass).
+        let bounded = normal[j] <= 2.0 * length[j];
+        certified &= small & excess & bounded;
+    }
+    certified
 }
 
 /// Solves `S w = b` in place for the leading `n`-by-`n` block (`n = N - M`, a constant once
@@ -189,8 +244,75 @@ fn solve_small<const N: usize>(s: &[[f64; N]; N], b: &mut [f64; N], n: usize) ->
 
 #[cfg(test)]
 mod tests {
-    use super::solve_small;
+    use super::{certified, solve_small};
     use crate::linalg::Lu;
+
+    /// Where a step is certified, the evaluation it replaces would find every normal force
+    /// within the tolerance of the iterate: on random reactions, reduced rows and steps from far
+    /// below to far above the tolerance's scale, `|r + F z|` (the next evaluation) is checked
+    /// against the iterate `|r| + r' F z / |r|` for every certified step. Steps well below the
+    /// tolerance are all certified, steps of a tenth of the reaction none, and the steps near its
+    /// scale both ways, so that a bound too loose or too strict shows.
+    #[test]
+    fn a_certified_step_is_one_the_next_evaluation_confirms() {
+        let mut seed = 0x2545f4914f6cdd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let tolerance = 1e-10;
+        for (scale, all, none) in [(1e-9, true, false), (3e-5, false, false), (1e-4, false, false), (0.1, false, true)]
+        {
+            let mut count = 0;
+            for _ in 0..2000 {
+                let mut reaction = [[0.0; 2]; 3];
+                let mut fb = [[[0.0; 3]; 2]; 3];
+                let size = [0.1, 10.0, 300.0];
+                for j in 0..3 {
+                    reaction[j] = [size[j] * next(), size[j] * next()];
+                    for c in 0..2 {
+                        fb[j][c] = [size[j] * next(), size[j] * next(), 0.0];
+                    }
+                }
+                let z = [scale * next(), scale * next(), 0.0];
+                let (mut squared, mut length, mut normal, mut next_length) = ([0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3]);
+                for j in 0..3 {
+                    let [x, y] = reaction[j];
+                    let dx = fb[j][0][0] * z[0] + fb[j][0][1] * z[1];
+                    let dy = fb[j][1][0] * z[0] + fb[j][1][1] * z[1];
+                    squared[j] = x * x + y * y;
+                    length[j] = squared[j].sqrt();
+                    normal[j] = length[j] + (x * dx + y * dy) / length[j];
+                    next_length[j] = (x + dx).hypot(y + dy);
+                }
+                if certified(&reaction, &squared, &length, &fb, &z, 2, &normal, tolerance) {
+                    count += 1;
+                    for j in 0..3 {
+                        let excess = next_length[j] - normal[j];
+                        // Rounding of the reactions, about 1e-16 of them, on top of the bound.
+                        let rounding = 1e-14 * (1.0 + length[j]);
+                        assert!(excess >= -rounding, "the norm is convex: {excess:e}");
+                        assert!(excess <= tolerance * (1.0 + next_length[j]) + rounding, "scale {scale:e}: {excess:e}");
+                    }
+                }
+            }
+            match (all, none) {
+                (true, _) => assert_eq!(count, 2000, "scale {scale:e}"),
+                (_, true) => assert_eq!(count, 0, "scale {scale:e}"),
+                _ => assert!(count > 100 && count < 1900, "scale {scale:e}: {count} certified"),
+            }
+        }
+        // A step that reverses a reaction moves it along itself (no part across it), yet the
+        // norm's kink lies between: `|r + F z| = 0.5` where the iterate is `-0.5`.
+        let reverses = certified(&[[1.0, 0.0]], &[1.0], &[1.0], &[[[1.0], [0.0]]], &[-1.5], 1, &[-0.5], tolerance);
+        assert!(!reverses);
+        // An iterate that overflowed is refused although the bound, multiplied by it, holds.
+        let step =
+            |normal| certified(&[[1.0, 0.0]], &[1.0], &[1.0], &[[[1.0], [0.0]]], &[1e-12], 1, &[normal], tolerance);
+        assert!(step(1.0 + 1e-12) && !step(f64::INFINITY) && !step(f64::NAN));
+    }
 
     /// Cramer's rule for one and two coordinates solves what the pivoted LU solves, and refuses
     /// what it refuses.
