@@ -282,8 +282,8 @@ fn step_target_with_friction_ends_in_a_friction_error_not_nan() {
     assert!((t0 - 1e4 * std::f64::consts::FRAC_PI_2).abs() < 1e-9, "{t0}");
 }
 
-/// A cap the paper's run needs more than (the fixed-point loop takes up to 7 iterations, Newton's
-/// method 3) stops a loop that is still converging: the error says the change did not grow, and
+/// A cap the paper's run needs more than (the fixed-point loop takes up to 7 iterations; Newton's
+/// method reports 2, and needs a cap of 3 to certify its step after the second) stops a loop that is still converging: the error says the change did not grow, and
 /// the message says so. Newton gives up at the cap too, and the fixed-point loop then reports.
 #[test]
 fn a_friction_cap_reached_while_converging_is_reported_as_slow_not_divergent() {
@@ -332,7 +332,8 @@ fn newton_and_the_fixed_point_find_the_same_friction() {
         assert!(rel_diff(&n.qdd, &f.qdd) < 1e-10, "t = {}: {:?} vs {:?}", x.t, n.qdd, f.qdd);
         assert!(rel_diff(&n.normal_force, &f.normal_force) < 1e-10, "t = {}", x.t);
         assert!(rel_diff(&n.friction, &f.friction) < 1e-10, "t = {}", x.t);
-        // At rest (t = 0) there is no friction and both stop at their second iteration.
+        // At rest (t = 0) there is no friction: Newton stops at its first iteration (its step is
+        // zero, and certified), the fixed point at its second.
         assert!(n.friction_iterations <= f.friction_iterations, "t = {}", x.t);
         iterations = (iterations.0 + n.friction_iterations, iterations.1 + f.friction_iterations);
     }

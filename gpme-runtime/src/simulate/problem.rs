@@ -53,10 +53,13 @@ pub struct Settings {
     pub stabilization: Stabilization,
     pub form: Form,
     /// The friction loop stops when no normal force changes by more than
-    /// `friction_tolerance * (1 + |f_n|)` between iterations.
+    /// `friction_tolerance * (1 + |f_n|)` between iterations, or (Newton's method) where a bound
+    /// shows that the next iteration would find no greater change.
     pub friction_tolerance: f64,
     /// Iteration cap of the friction loop (of Newton's method, which gives up sooner, and of
-    /// the fixed-point loop, each).
+    /// the fixed-point loop, each). Newton stops at a certified step only where the cap leaves
+    /// it the iteration the step replaces, so a stage it reports as taking `k` needed a cap of
+    /// `k + 1`.
     pub friction_max_iterations: usize,
     pub friction_solver: FrictionSolver,
     /// Tolerance of the position projection (max |Phi|).

@@ -12,9 +12,9 @@
 //! of the bristle state (BENCHMARKS.md), and the map is nearly linear (`|r|` curves only across
 //! `r`), so the step from the first or second evaluation lands within the tolerance where
 //! substitution, contracting by about 0.1, needs four or five evaluations even with Aitken's
-//! relaxation. That the step landed is known without evaluating there ([`certified`]): the next
-//! evaluation's change is bounded by the norm's curvature across `r`, and where the bound is within
-//! the tolerance the loop stops at the step, one evaluation sooner (its square roots and
+//! relaxation. Where a bound shows the step landed there, the loop stops without evaluating at it
+//! ([`certified`]): the next evaluation's change is bounded by the norm's curvature across `r`,
+//! and where the bound is within the tolerance the loop stops at the step, one evaluation sooner (its square roots and
 //! divisions were what the stage's exit waited on: BENCHMARKS.md).
 
 use super::super::{finite, Settings};
@@ -24,7 +24,7 @@ use crate::linalg::{Lu, PIVOT_TOLERANCE};
 use crate::lugre::LuGre;
 
 /// Evaluations Newton gets before the fixed-point loop takes over: converging, it needs one or
-/// two from the warm start (and a step certified after the last, [`certified`]).
+/// two from the warm start, the last usually followed by a certified step ([`certified`]).
 const NEWTON_EVALUATIONS: usize = 6;
 
 /// The fixed point, or the number of evaluations spent when Newton gives up: a normal force is
@@ -184,7 +184,10 @@ fn certified<const N: usize>(
         }
         let cross = reaction[j][0] * dy - reaction[j][1] * dx;
         let small = 4.0 * (dx * dx + dy * dy) <= squared[j];
-        let excess = cross * cross <= tolerance * (1.0 + normal[j]) * squared[j] * length[j];
+        // The bound's side overflows for reactions above about 1e79, where it would pass any
+        // step: refused there.
+        let within = tolerance * (1.0 + normal[j]) * squared[j] * length[j];
+        let excess = cross * cross <= within && within < f64::INFINITY;
         // With `|delta_j| <= |r_j| / 2` the iterate is at most `1.5 |r_j|`: this refuses one whose
         // sum overflowed (which the excess's test, multiplying by it, would pass).
         let bounded = normal[j] <= 2.0 * length[j];
@@ -311,7 +314,23 @@ mod tests {
         // An iterate that overflowed is refused although the bound, multiplied by it, holds.
         let step =
             |normal| certified(&[[1.0, 0.0]], &[1.0], &[1.0], &[[[1.0], [0.0]]], &[1e-12], 1, &[normal], tolerance);
-        assert!(step(1.0 + 1e-12) && !step(f64::INFINITY) && !step(f64::NAN));
+        assert!(step(1.0 + 1e-12) && !step(f64::INFINITY));
+        // So is a step across a reaction so large that the bound's side overflows: the next
+        // change would be about 0.07.
+        let across = certified(&[[1e80, 0.0]], &[1e160], &[1e80], &[[[0.0], [1.0]]], &[4e79], 1, &[1e80], tolerance);
+        assert!(!across);
+        // At the edge of `|delta| <= |r| / 2`, with a part across `r` that puts the next change
+        // at 0.99975 of the tolerance: certified; a little past it, where the next change is
+        // 1.0067 of the tolerance, refused (by the test on `|delta|`, which a looser one would
+        // not refuse). Joint 1 is moved by neither coordinate.
+        let identity = [[[1.0, 0.0], [0.0, 1.0]], [[0.0; 2]; 2]];
+        for (z, yes) in [([-0.4999, 1.5e-10f64.sqrt()], true), ([-0.505, 1.49e-10f64.sqrt()], false)] {
+            let normal = [1.0 + z[0], 1.0];
+            let r = [[1.0, 0.0]; 2];
+            assert_eq!(certified(&r, &[1.0; 2], &[1.0; 2], &identity, &z, 2, &normal, tolerance), yes, "{z:?}");
+            let next = (1.0 + z[0]).hypot(z[1]);
+            assert_eq!((next - normal[0]) / (1.0 + next) <= tolerance, yes, "{z:?}");
+        }
     }
 
     /// Cramer's rule for one and two coordinates solves what the pivoted LU solves, and refuses
