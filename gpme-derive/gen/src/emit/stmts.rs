@@ -7,8 +7,9 @@ use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
 impl Program {
-    /// Rust statements (`let`s) computing every scheduled node; `sym` renders a symbol.
-    pub fn rust_lets(&self, a: &Arena, sym: &dyn Fn(&SymKind) -> TokenStream) -> TokenStream {
+    /// Rust statements (`let`s) computing every scheduled node, statement `k` followed by
+    /// `after[k]` (the stores of the outputs it computes); `sym` renders a symbol.
+    pub fn rust_lets(&self, a: &Arena, sym: &dyn Fn(&SymKind) -> TokenStream, after: &[TokenStream]) -> TokenStream {
         let mut out = TokenStream::new();
         for (k, (_, op)) in self.stmts.iter().enumerate() {
             let stmt = match op {
@@ -25,6 +26,7 @@ impl Program {
                 }
             };
             out.extend(stmt);
+            out.extend(after.get(k).cloned());
         }
         out
     }

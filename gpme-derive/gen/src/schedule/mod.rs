@@ -364,6 +364,11 @@ impl Program {
         leaf_below(a, self.arena_len, id)
     }
 
+    /// The statement that computes `id`, or `None` for a leaf.
+    pub(crate) fn statement(&self, a: &Arena, id: Id) -> Option<usize> {
+        self.leaf(a, id).is_none().then(|| self.slot[&id])
+    }
+
     /// The number of statements.
     pub fn len(&self) -> usize {
         self.stmts.len()
