@@ -187,7 +187,7 @@ fn certified<const N: usize>(
         // The bound's side overflows for reactions above about 1e79, where it would pass any
         // step: refused there.
         let within = tolerance * (1.0 + normal[j]) * squared[j] * length[j];
-        let excess = cross * cross <= within && within < f64::INFINITY;
+        let excess = (cross * cross <= within) & (within < f64::INFINITY);
         // With `|delta_j| <= |r_j| / 2` the iterate is at most `1.5 |r_j|`: this refuses one whose
         // sum overflowed (which the excess's test, multiplying by it, would pass).
         let bounded = normal[j] <= 2.0 * length[j];
