@@ -3,25 +3,7 @@
 //! and the compiler spilled them to the stack and loaded them back only to store them
 //! (BENCHMARKS.md). Checked on the expansion of every robot in the model library.
 
-use std::str::FromStr;
-
-use proc_macro2::TokenStream;
-
-/// The robots' declarations (the tokens inside `gpme_model! { ... }`), by file name.
-fn declarations() -> Vec<(String, TokenStream)> {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/src/robots");
-    let mut files: Vec<_> = std::fs::read_dir(dir).expect("models/src/robots").flatten().map(|e| e.path()).collect();
-    files.sort();
-    let mut out = Vec::new();
-    for path in files {
-        let src = std::fs::read_to_string(&path).expect("robot file");
-        let Some(start) = src.find("gpme_model! {") else { continue };
-        let body = &src[start + "gpme_model! {".len()..src.rfind('}').expect("closing brace")];
-        let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-        out.push((name, TokenStream::from_str(body).expect("declaration tokens")));
-    }
-    out
-}
+mod common;
 
 /// A statement variable of the generated code: `x12`, or a sine or cosine (`s2`, `c2`, `sx7`).
 fn statement_variable(s: &str) -> bool {
@@ -32,9 +14,7 @@ fn statement_variable(s: &str) -> bool {
 
 #[test]
 fn each_output_is_stored_after_the_statement_that_computes_it() {
-    let robots = declarations();
-    assert!(robots.len() >= 8, "the model library's robots: {}", robots.len());
-    for (name, decl) in robots {
+    for (name, decl) in common::declarations() {
         // Without the equations' text, whose lines read like assignments.
         let code = gpme_gen::expand_with(decl, gpme_gen::emit::Options { equations: false }).to_string();
         assert!(!code.contains("compile_error"), "{name} does not expand");

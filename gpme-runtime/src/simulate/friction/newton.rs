@@ -250,6 +250,16 @@ mod tests {
     use super::{certified, solve_small};
     use crate::linalg::Lu;
 
+    /// Numbers uniform in [-0.5, 0.5) from a xorshift generator.
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        }
+    }
+
     /// Where a step is certified, the evaluation it replaces would find every normal force
     /// within the tolerance of the iterate: on random reactions, reduced rows and steps from far
     /// below to far above the tolerance's scale, `|r + F z|` (the next evaluation) is checked
@@ -258,13 +268,7 @@ mod tests {
     /// scale both ways, so that a bound too loose or too strict shows.
     #[test]
     fn a_certified_step_is_one_the_next_evaluation_confirms() {
-        let mut seed = 0x2545f4914f6cdd1du64;
-        let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut next = uniform(0x2545f4914f6cdd1d);
         let tolerance = 1e-10;
         for (scale, all, none) in [(1e-9, true, false), (3e-5, false, false), (1e-4, false, false), (0.1, false, true)]
         {
@@ -337,13 +341,7 @@ mod tests {
     /// what it refuses.
     #[test]
     fn small_solves_agree_with_the_lu() {
-        let mut seed = 0x9e3779b97f4a7c15u64;
-        let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut next = uniform(0x9e3779b97f4a7c15);
         for n in 1..=3 {
             for _ in 0..1000 {
                 let mut s = [[0.0; 3]; 3];
