@@ -8,15 +8,16 @@
 //! crate is a dependency.
 
 use crate::dynamics::{Equations, MassAlgorithm};
-use crate::expr::{Arena, Id, SymKind};
+use crate::expr::{Arena, SymKind};
 use crate::model::{Convention, JointKind, Model};
-use crate::schedule::{Ops, Program};
 use outputs::{functions, Function};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
 mod outputs;
 mod stmts;
+
+use stmts::body;
 
 fn sym_tokens(model: &Model, kind: &SymKind) -> TokenStream {
     match kind {
@@ -37,33 +38,6 @@ fn sym_tokens(model: &Model, kind: &SymKind) -> TokenStream {
         // Placeholders are substituted before emission; nothing reaches here.
         SymKind::Placeholder(_) => quote! { 0.0f64 },
     }
-}
-
-/// The body of a function: `let`s, each output assigned right after the statement that computes
-/// it (outputs that are leaves first); and, when `equations`, the program as text and LaTeX.
-/// `arena` is the equations' own, to which factoring adds nodes ([`Program::cheapest`]). An
-/// output stored where it is computed need not be kept until the end: with the stores after all
-/// the `let`s, the compiler kept most of them to the end, in registers or spilled to the stack
-/// (BENCHMARKS.md).
-fn body(model: &Model, arena: &mut Arena, f: &Function, equations: bool) -> (TokenStream, Ops, String, String) {
-    let roots: Vec<Id> = f.outputs.iter().map(|o| o.2).collect();
-    let prog = Program::cheapest(arena, &roots);
-    let roots = &prog.roots;
-    let a = &*arena;
-    let sym_tokens = |k: &SymKind| sym_tokens(model, k);
-    let (mut leaves, mut after) = (TokenStream::new(), vec![TokenStream::new(); prog.len()]);
-    for ((place, ..), id) in f.outputs.iter().zip(roots) {
-        let v = prog.rust_operand(a, *id, &sym_tokens);
-        let store = quote! { #place = #v; };
-        match prog.statement(a, *id) {
-            Some(k) => after[k].extend(store),
-            None => leaves.extend(store),
-        }
-    }
-    let lets = prog.rust_lets(a, &sym_tokens, &after);
-    let named: Vec<(String, Id)> = f.outputs.iter().zip(roots).map(|(o, id)| (o.1.clone(), *id)).collect();
-    let (text, latex) = if equations { (prog.text(a, &named), prog.latex(a, &named)) } else { Default::default() };
-    (quote! { #leaves #lets }, prog.ops(), text, latex)
 }
 
 /// What the expansion carries besides the generated functions.

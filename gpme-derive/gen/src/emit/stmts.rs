@@ -1,10 +1,44 @@
 //! A scheduled program as Rust statements: one `let` per statement, operands as literals,
 //! symbols or earlier statement variables.
 
+use super::Function;
 use crate::expr::{Arena, Id, Node, SymKind};
-use crate::schedule::{Op, Program};
+use crate::model::Model;
+use crate::schedule::{Op, Ops, Program};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
+
+/// The body of a function: `let`s, each output assigned right after the statement that computes
+/// it (outputs that are leaves first); and, when `equations`, the program as text and LaTeX.
+/// `arena` is the equations' own, to which factoring adds nodes ([`Program::cheapest`]). An
+/// output stored where it is computed need not be kept until the end: with the stores after all
+/// the `let`s, the compiler kept most of them to the end, in registers or spilled to the stack
+/// (BENCHMARKS.md).
+pub(super) fn body(
+    model: &Model,
+    arena: &mut Arena,
+    f: &Function,
+    equations: bool,
+) -> (TokenStream, Ops, String, String) {
+    let roots: Vec<Id> = f.outputs.iter().map(|o| o.2).collect();
+    let prog = Program::cheapest(arena, &roots);
+    let roots = &prog.roots;
+    let a = &*arena;
+    let sym_tokens = |k: &SymKind| super::sym_tokens(model, k);
+    let (mut leaves, mut after) = (TokenStream::new(), vec![TokenStream::new(); prog.len()]);
+    for ((place, ..), id) in f.outputs.iter().zip(roots) {
+        let v = prog.rust_operand(a, *id, &sym_tokens);
+        let store = quote! { #place = #v; };
+        match prog.statement(a, *id) {
+            Some(k) => after[k].extend(store),
+            None => leaves.extend(store),
+        }
+    }
+    let lets = prog.rust_lets(a, &sym_tokens, &after);
+    let named: Vec<(String, Id)> = f.outputs.iter().zip(roots).map(|(o, id)| (o.1.clone(), *id)).collect();
+    let (text, latex) = if equations { (prog.text(a, &named), prog.latex(a, &named)) } else { Default::default() };
+    (quote! { #leaves #lets }, prog.ops(), text, latex)
+}
 
 impl Program {
     /// Rust statements (`let`s) computing every scheduled node, statement `k` followed by
