@@ -67,7 +67,7 @@ pub(super) fn resolve<const N: usize, const M: usize>(
     for r in 0..n {
         y[r] = dot(&v[r], &normal);
     }
-    let mut last_change = f64::INFINITY;
+    let (mut last_change, mut found) = (f64::INFINITY, None);
     let limit = NEWTON_EVALUATIONS.min(settings.friction_max_iterations);
     for evaluation in 1..=limit {
         let (mut reaction, mut squared, mut f_new, mut change) = ([[0.0; 2]; N], [0.0; N], [0.0; N], 0.0f64);
@@ -89,12 +89,8 @@ pub(super) fn resolve<const N: usize, const M: usize>(
             return Err(evaluation);
         }
         if change <= settings.friction_tolerance {
-            let mut friction = [0.0; N];
-            for j in 0..N {
-                friction[j] = lugre[j].force(mu[j], normal[j]);
-            }
-            let qdd = response.qdd_for(&y);
-            return Ok(Resolved { qdd, friction, normal_force: f_new, iterations: evaluation, fell_back: false });
+            found = Some((f_new, evaluation));
+            break;
         }
         last_change = change;
         // U_j = d|r_j|/dy, and the step through I - V U: d = R + U (I - V U)^-1 V R. Where
@@ -141,15 +137,20 @@ pub(super) fn resolve<const N: usize, const M: usize>(
         if evaluation < limit
             && certified(&reaction, &squared, &f_new, &fb, &z, n, &normal, settings.friction_tolerance)
         {
-            let mut friction = [0.0; N];
-            for j in 0..N {
-                friction[j] = lugre[j].force(mu[j], normal[j]);
-            }
-            let qdd = response.qdd_for(&y);
-            return Ok(Resolved { qdd, friction, normal_force: normal, iterations: evaluation, fell_back: false });
+            found = Some((normal, evaluation));
+            break;
         }
     }
-    Err(limit)
+    // Either way the friction is the iterate's and `qdd` its reduction's; the normal forces
+    // reported are the evaluation's where it met the tolerance, the iterate where a step was
+    // certified.
+    let Some((normal_force, iterations)) = found else { return Err(limit) };
+    let mut friction = [0.0; N];
+    for j in 0..N {
+        friction[j] = lugre[j].force(mu[j], normal[j]);
+    }
+    let qdd = response.qdd_for(&y);
+    Ok(Resolved { qdd, friction, normal_force, iterations, fell_back: false })
 }
 
 /// Whether the next evaluation would meet the tolerance, known without it: the step moves
