@@ -12,10 +12,10 @@
 //! of the bristle state (BENCHMARKS.md), and the map is nearly linear (`|r|` curves only across
 //! `r`), so the step from the first or second evaluation lands within the tolerance where
 //! substitution, contracting by about 0.1, needs four or five evaluations even with Aitken's
-//! relaxation. Where a bound shows the step landed there, the loop stops without evaluating at it
-//! ([`certified`]): the next evaluation's change is bounded by the norm's curvature across `r`,
-//! and where the bound is within the tolerance the loop stops at the step, one evaluation sooner (its square roots and
-//! divisions were what the stage's exit waited on: BENCHMARKS.md).
+//! relaxation. The next evaluation's change is bounded by the norm's curvature across `r`; where
+//! that bound is within the tolerance, the loop stops at the step without evaluating there
+//! ([`certified`]), one evaluation sooner (its square roots and divisions were what the stage's
+//! exit waited on: BENCHMARKS.md).
 
 use super::super::{finite, Settings};
 use super::{ForceMap, Resolved};
