@@ -234,7 +234,23 @@ fn projected_and_multiplier_forms_agree() {
         let (a, b) = both_forms(&with, &s);
         assert!(rel_diff(&a.qdd, &b.qdd) < 1e-10, "t = {}: {:?} vs {:?}", x.t, a.qdd, b.qdd);
         assert!(rel_diff(&a.normal_force, &b.normal_force) < 1e-10);
+        // Each setting runs its own copy of the stage (the form is a constant of each): Newton's
+        // method, which only the projected form has, needs fewer evaluations from a cold start
+        // than the multiplier form's fixed-point loop.
+        assert!(a.friction_iterations < b.friction_iterations, "t = {}: {a:?} vs {b:?}", x.t);
     }
+    // The same through `stage`, on the run's samples (a step apart, so a warm start less close
+    // than a stage's): Newton's 1.9 evaluations a stage against the fixed point's 5.3.
+    let states: Vec<_> = case.recorder.samples.iter().map(|x| State { t: x.t, q: x.q, qd: x.qd, z: x.z }).collect();
+    let mean = |form: Form| {
+        let mut sim = Simulation::<4, 2>::new(Settings { form, ..setup.settings });
+        for s in &states {
+            sim.stage(&with, s).unwrap_or_else(|e| panic!("{e} at {s:?}"));
+        }
+        sim.friction_iterations as f64 / sim.stages as f64
+    };
+    let (projected, multipliers) = (mean(Form::Projected), mean(Form::Multipliers));
+    assert!(projected < 2.0 && multipliers > 2.0 * projected, "iterations a stage: {projected} vs {multipliers}");
 }
 
 #[test]

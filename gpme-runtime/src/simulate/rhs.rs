@@ -69,7 +69,29 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         p: &Problem<Mo, E, N>,
         s: &State<N>,
     ) -> Result<RightHandSide<N, M>, SimError<N>> {
-        let r = self.solve::<true, Mo, E>(p, s, p.friction.as_ref())?;
+        match self.settings.form {
+            Form::Projected => self.evaluate_in::<true, Mo, E>(p, s),
+            Form::Multipliers => self.evaluate_multipliers(p, s),
+        }
+    }
+
+    /// [`Simulation::evaluate`] in the multiplier form, apart as [`Simulation::stage_apart`]'s.
+    #[inline(never)]
+    fn evaluate_multipliers<Mo: Model<N, M>, E: Forces<N>>(
+        &mut self,
+        p: &Problem<Mo, E, N>,
+        s: &State<N>,
+    ) -> Result<RightHandSide<N, M>, SimError<N>> {
+        self.evaluate_in::<false, Mo, E>(p, s)
+    }
+
+    #[inline(always)]
+    fn evaluate_in<const PROJECTED: bool, Mo: Model<N, M>, E: Forces<N>>(
+        &mut self,
+        p: &Problem<Mo, E, N>,
+        s: &State<N>,
+    ) -> Result<RightHandSide<N, M>, SimError<N>> {
+        let r = self.solve::<true, PROJECTED, Mo, E>(p, s, p.friction.as_ref())?;
         Ok(RightHandSide {
             terms: self.terms,
             qdd: r.qdd,
@@ -158,9 +180,36 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
     /// A stage with friction (`FRICTION`, where the problem has it) or without, each copy
     /// compiled as a function of its own: the frictionless stage is then laid out and
     /// register-allocated for itself, not as the short branch of the friction stage (the
-    /// Puma's stage 290 -> 274 ns, BENCHMARKS.md).
+    /// Puma's stage 290 -> 274 ns, BENCHMARKS.md). The form is a constant of each copy too
+    /// (`stage_in`'s `PROJECTED`): read at run time inside the stage, it made the factorisation
+    /// an `Option` whose split the solves read through a pointer, so a generated model's
+    /// constant split was not seen and `qdd` was assembled by indexed stores through the stack
+    /// (the Puma's stage 247 -> 210 ns, BENCHMARKS.md). The multiplier form, a check of eq. (12),
+    /// is compiled apart and called.
     #[inline(always)]
     fn stage_apart<const FRICTION: bool, Mo: Model<N, M>, E: Forces<N>>(
+        &mut self,
+        p: &Problem<Mo, E, N>,
+        s: &State<N>,
+    ) -> Result<Stage<N>, SimError<N>> {
+        match self.settings.form {
+            Form::Projected => self.stage_in::<FRICTION, true, Mo, E>(p, s),
+            Form::Multipliers => self.stage_multipliers::<FRICTION, Mo, E>(p, s),
+        }
+    }
+
+    /// [`Simulation::stage_apart`] in the multiplier form.
+    #[inline(never)]
+    fn stage_multipliers<const FRICTION: bool, Mo: Model<N, M>, E: Forces<N>>(
+        &mut self,
+        p: &Problem<Mo, E, N>,
+        s: &State<N>,
+    ) -> Result<Stage<N>, SimError<N>> {
+        self.stage_in::<FRICTION, false, Mo, E>(p, s)
+    }
+
+    #[inline(always)]
+    fn stage_in<const FRICTION: bool, const PROJECTED: bool, Mo: Model<N, M>, E: Forces<N>>(
         &mut self,
         p: &Problem<Mo, E, N>,
         s: &State<N>,
@@ -169,15 +218,15 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             true => p.friction.as_ref(),
             false => None,
         };
-        let r = self.solve::<FRICTION, Mo, E>(p, s, friction)?;
+        let r = self.solve::<FRICTION, PROJECTED, Mo, E>(p, s, friction)?;
         Ok(Stage { qdd: r.qdd, zdot: r.zdot, normal_force: r.normal_force })
     }
 
     /// Inlined into both callers, so that what [`Simulation::stage`] does not return is not
     /// stored. `friction` is the problem's, or `None` for a copy compiled without it
-    /// (`FRICTION` false).
+    /// (`FRICTION` false). The form is each copy's constant (`PROJECTED`), chosen by the callers.
     #[inline(always)]
-    fn solve<const FRICTION: bool, Mo: Model<N, M>, E: Forces<N>>(
+    fn solve<const FRICTION: bool, const PROJECTED: bool, Mo: Model<N, M>, E: Forces<N>>(
         &mut self,
         p: &Problem<Mo, E, N>,
         s: &State<N>,
@@ -185,7 +234,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
     ) -> Result<Solved<N, M>, SimError<N>> {
         let model = p.model;
         let singular = |reason| SimError::Singular { t: s.t, stage_t: s.t, reason, last: *s };
-        let projected_form = self.settings.form == Form::Projected;
+        let projected_form = PROJECTED;
         let split = match projected_form {
             true => Some(model.split().ok_or_else(|| singular(GpmeError::Split))?),
             false => None,
