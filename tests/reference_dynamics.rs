@@ -234,23 +234,53 @@ fn projected_and_multiplier_forms_agree() {
         let (a, b) = both_forms(&with, &s);
         assert!(rel_diff(&a.qdd, &b.qdd) < 1e-10, "t = {}: {:?} vs {:?}", x.t, a.qdd, b.qdd);
         assert!(rel_diff(&a.normal_force, &b.normal_force) < 1e-10);
-        // Each setting runs its own copy of the stage (the form is a constant of each): Newton's
-        // method, which only the projected form has, needs fewer evaluations from a cold start
-        // than the multiplier form's fixed-point loop.
-        assert!(a.friction_iterations < b.friction_iterations, "t = {}: {a:?} vs {b:?}", x.t);
     }
-    // The same through `stage`, on the run's samples (a step apart, so a warm start less close
-    // than a stage's): Newton's 1.9 evaluations a stage against the fixed point's 5.3.
+}
+
+/// Each setting of the form solves in its own form, through `stage` and `evaluate` (each form is
+/// a copy of its own, the form a constant in it): with friction, Newton's method, which only the
+/// projected form has, takes fewer evaluations than the multiplier form's fixed-point loop
+/// (1.9 and 5.3 a stage on the run's samples, a step apart); without, the two forms' solves
+/// (`T' M T` by LDLT, the multiplier system by LU) agree to 1e-10 but not to the bit.
+#[test]
+fn each_form_setting_solves_in_its_own_form() {
+    let model = paper_4link::Model::default();
+    let setup = paper_setup().unwrap();
+    let case = run_case(&model, &setup, setup.settings, true);
     let states: Vec<_> = case.recorder.samples.iter().map(|x| State { t: x.t, q: x.q, qd: x.qd, z: x.z }).collect();
-    let mean = |form: Form| {
-        let mut sim = Simulation::<4, 2>::new(Settings { form, ..setup.settings });
-        for s in &states {
-            sim.stage(&with, s).unwrap_or_else(|e| panic!("{e} at {s:?}"));
+    for friction in [Some(setup.lugre), None] {
+        let problem = Problem { model: &model, drives: setup.drives, friction, extra: () };
+        // Every stage's qdd, and the iterations, through `stage` and then through `evaluate`.
+        let run = |form: Form| {
+            let (mut staged, mut evaluated) = (
+                Simulation::<4, 2>::new(Settings { form, ..setup.settings }),
+                Simulation::new(Settings { form, ..setup.settings }),
+            );
+            let mut qdd = Vec::new();
+            for s in &states {
+                qdd.push(staged.stage(&problem, s).unwrap_or_else(|e| panic!("{e} at {s:?}")).qdd);
+                qdd.push(evaluated.evaluate(&problem, s).unwrap_or_else(|e| panic!("{e} at {s:?}")).qdd);
+            }
+            (qdd, staged.friction_iterations, evaluated.friction_iterations)
+        };
+        let (projected, multipliers) = (run(Form::Projected), run(Form::Multipliers));
+        if friction.is_some() {
+            assert!(
+                multipliers.1 > 2 * projected.1 && multipliers.2 > 2 * projected.2,
+                "friction iterations, projected {:?} against multipliers {:?}",
+                (projected.1, projected.2),
+                (multipliers.1, multipliers.2)
+            );
+        } else {
+            let (mut differ, mut worst) = ([0usize; 2], 0.0f64);
+            for (k, (a, b)) in projected.0.iter().zip(&multipliers.0).enumerate() {
+                differ[k % 2] += usize::from(a != b);
+                worst = worst.max(rel_diff(a, b));
+            }
+            assert!(worst < 1e-10, "{worst:e}");
+            assert!(differ[0] > 0 && differ[1] > 0, "stage and evaluate: {differ:?} of {} differ", states.len());
         }
-        sim.friction_iterations as f64 / sim.stages as f64
-    };
-    let (projected, multipliers) = (mean(Form::Projected), mean(Form::Multipliers));
-    assert!(projected < 2.0 && multipliers > 2.0 * projected, "iterations a stage: {projected} vs {multipliers}");
+    }
 }
 
 #[test]
