@@ -69,7 +69,22 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         p: &Problem<Mo, E, N>,
         s: &State<N>,
     ) -> Result<RightHandSide<N, M>, SimError<N>> {
-        let r = self.solve::<true, Mo, E>(p, s, p.friction.as_ref())?;
+        // Both forms inlined, each with its own constant (see [`Simulation::stage_apart`]): a
+        // sample is recorded once a step, so the copy's size matters less than the stage's.
+        match self.settings.form {
+            Form::Projected => self.evaluate_in::<true, Mo, E>(p, s),
+            Form::Multipliers => self.evaluate_in::<false, Mo, E>(p, s),
+        }
+    }
+
+    /// [`Simulation::evaluate`] in one form (`PROJECTED`, else the multiplier form).
+    #[inline(always)]
+    fn evaluate_in<const PROJECTED: bool, Mo: Model<N, M>, E: Forces<N>>(
+        &mut self,
+        p: &Problem<Mo, E, N>,
+        s: &State<N>,
+    ) -> Result<RightHandSide<N, M>, SimError<N>> {
+        let r = self.solve::<true, PROJECTED, Mo, E>(p, s, p.friction.as_ref())?;
         Ok(RightHandSide {
             terms: self.terms,
             qdd: r.qdd,
@@ -101,8 +116,8 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
     }
 
     /// [`Simulation::stage`] compiled for AVX2, as the generated functions are: the stage's
-    /// solves, Newton's friction loop and the drives are inlined into its two halves
-    /// ([`Simulation::stage_apart`]), so they are too (the fixed-point loop's solve, a closure,
+    /// solves, Newton's friction loop and the drives are inlined into its four copies (with
+    /// friction or without, in each form: [`Simulation::stage_apart`]), so they are too (the fixed-point loop's solve, a closure,
     /// may be compiled apart, for the baseline). It enables no FMA, and Rust does not reassociate
     /// floating point, so it computes the baseline copy's bits (`tests/reference_dynamics.rs`).
     #[cfg(target_arch = "x86_64")]
@@ -112,22 +127,24 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         p: &Problem<Mo, E, N>,
         s: &State<N>,
     ) -> Result<Stage<N>, SimError<N>> {
-        match p.friction.is_some() {
-            true => self.stage_apart_avx2::<true, _, _>(p, s),
-            false => self.stage_apart_avx2::<false, _, _>(p, s),
+        match (p.friction.is_some(), self.settings.form) {
+            (true, Form::Projected) => self.stage_apart_avx2::<true, true, _, _>(p, s),
+            (true, Form::Multipliers) => self.stage_apart_avx2::<true, false, _, _>(p, s),
+            (false, Form::Projected) => self.stage_apart_avx2::<false, true, _, _>(p, s),
+            (false, Form::Multipliers) => self.stage_apart_avx2::<false, false, _, _>(p, s),
         }
     }
 
-    /// [`Simulation::stage_apart`] compiled for AVX2, once with friction and once without.
+    /// [`Simulation::stage_apart`] compiled for AVX2, with friction or without, in each form.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     #[inline(never)]
-    fn stage_apart_avx2<const FRICTION: bool, Mo: Model<N, M>, E: Forces<N>>(
+    fn stage_apart_avx2<const FRICTION: bool, const PROJECTED: bool, Mo: Model<N, M>, E: Forces<N>>(
         &mut self,
         p: &Problem<Mo, E, N>,
         s: &State<N>,
     ) -> Result<Stage<N>, SimError<N>> {
-        self.stage_apart::<FRICTION, Mo, E>(p, s)
+        self.stage_apart::<FRICTION, PROJECTED, Mo, E>(p, s)
     }
 
     /// [`Simulation::stage`] for the x86-64 baseline, whatever the processor: public for the
@@ -139,28 +156,35 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         p: &Problem<Mo, E, N>,
         s: &State<N>,
     ) -> Result<Stage<N>, SimError<N>> {
-        match p.friction.is_some() {
-            true => self.stage_apart_baseline::<true, _, _>(p, s),
-            false => self.stage_apart_baseline::<false, _, _>(p, s),
+        match (p.friction.is_some(), self.settings.form) {
+            (true, Form::Projected) => self.stage_apart_baseline::<true, true, _, _>(p, s),
+            (true, Form::Multipliers) => self.stage_apart_baseline::<true, false, _, _>(p, s),
+            (false, Form::Projected) => self.stage_apart_baseline::<false, true, _, _>(p, s),
+            (false, Form::Multipliers) => self.stage_apart_baseline::<false, false, _, _>(p, s),
         }
     }
 
-    /// [`Simulation::stage_apart`] for the baseline, once with friction and once without.
+    /// [`Simulation::stage_apart`] for the baseline, with friction or without, in each form.
     #[inline(never)]
-    fn stage_apart_baseline<const FRICTION: bool, Mo: Model<N, M>, E: Forces<N>>(
+    fn stage_apart_baseline<const FRICTION: bool, const PROJECTED: bool, Mo: Model<N, M>, E: Forces<N>>(
         &mut self,
         p: &Problem<Mo, E, N>,
         s: &State<N>,
     ) -> Result<Stage<N>, SimError<N>> {
-        self.stage_apart::<FRICTION, Mo, E>(p, s)
+        self.stage_apart::<FRICTION, PROJECTED, Mo, E>(p, s)
     }
 
-    /// A stage with friction (`FRICTION`, where the problem has it) or without, each copy
-    /// compiled as a function of its own: the frictionless stage is then laid out and
-    /// register-allocated for itself, not as the short branch of the friction stage (the
-    /// Puma's stage 290 -> 274 ns, BENCHMARKS.md).
+    /// A stage with friction (`FRICTION`, where the problem has it) or without, in the projected
+    /// form (`PROJECTED`) or the multiplier form, each copy compiled as a function of its own:
+    /// the frictionless stage is then laid out and register-allocated for itself, not as the
+    /// short branch of the friction stage (the Puma's stage 290 -> 274 ns, BENCHMARKS.md). The
+    /// form is a constant of the copy, not a setting read inside it: read at run time, it left
+    /// the solves reading the split's indices from the factorisation through a pointer, which
+    /// was null in the multiplier form, so a generated model's constant split (`Model::split`)
+    /// did not reach them and `qdd` was assembled by stores indexed through the stack (the
+    /// Puma's stage 247 -> 210 ns, BENCHMARKS.md).
     #[inline(always)]
-    fn stage_apart<const FRICTION: bool, Mo: Model<N, M>, E: Forces<N>>(
+    fn stage_apart<const FRICTION: bool, const PROJECTED: bool, Mo: Model<N, M>, E: Forces<N>>(
         &mut self,
         p: &Problem<Mo, E, N>,
         s: &State<N>,
@@ -169,15 +193,15 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             true => p.friction.as_ref(),
             false => None,
         };
-        let r = self.solve::<FRICTION, Mo, E>(p, s, friction)?;
+        let r = self.solve::<FRICTION, PROJECTED, Mo, E>(p, s, friction)?;
         Ok(Stage { qdd: r.qdd, zdot: r.zdot, normal_force: r.normal_force })
     }
 
     /// Inlined into both callers, so that what [`Simulation::stage`] does not return is not
     /// stored. `friction` is the problem's, or `None` for a copy compiled without it
-    /// (`FRICTION` false).
+    /// (`FRICTION` false). The form (`PROJECTED`) is the caller's constant.
     #[inline(always)]
-    fn solve<const FRICTION: bool, Mo: Model<N, M>, E: Forces<N>>(
+    fn solve<const FRICTION: bool, const PROJECTED: bool, Mo: Model<N, M>, E: Forces<N>>(
         &mut self,
         p: &Problem<Mo, E, N>,
         s: &State<N>,
@@ -185,8 +209,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
     ) -> Result<Solved<N, M>, SimError<N>> {
         let model = p.model;
         let singular = |reason| SimError::Singular { t: s.t, stage_t: s.t, reason, last: *s };
-        let projected_form = self.settings.form == Form::Projected;
-        let split = match projected_form {
+        let split = match PROJECTED {
             true => Some(model.split().ok_or_else(|| singular(GpmeError::Split))?),
             false => None,
         };
@@ -195,7 +218,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
         let (terms, projected, map) = (&mut self.terms, &mut self.projected, &mut self.map);
         let (lugre_and_map, have_projection) = match friction {
             Some(lugre) => {
-                let have = projected_form
+                let have = PROJECTED
                     && model.projected_terms_and_joint_force_map(
                         &s.q,
                         &s.qd,
@@ -211,7 +234,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
                 (Some((lugre, &*map)), have)
             }
             None => {
-                let have = projected_form && model.projected_terms(&s.q, &s.qd, s.t, terms, projected);
+                let have = PROJECTED && model.projected_terms(&s.q, &s.qd, s.t, terms, projected);
                 if !have {
                     model.terms(&s.q, &s.qd, s.t, terms);
                 }
