@@ -176,7 +176,9 @@ fn certified<const N: usize>(
     normal: &[f64; N],
     tolerance: f64,
 ) -> bool {
-    let mut certified = true;
+    // A joint at a time, each refusing at once: combined across the joints without a branch,
+    // the twelve tests were vectorised and their masks packed into one in a chain of shuffles
+    // that the stage's exit waited on (BENCHMARKS.md); the branches are predicted.
     for j in 0..N {
         let (mut dx, mut dy) = (0.0, 0.0);
         for r in 0..n {
@@ -188,13 +190,15 @@ fn certified<const N: usize>(
         // The bound's side overflows for reactions above about 1e79, where it would pass any
         // step: refused there.
         let within = tolerance * (1.0 + normal[j]) * squared[j] * length[j];
-        let excess = (cross * cross <= within) & (within < f64::INFINITY);
+        let excess = cross * cross <= within && within < f64::INFINITY;
         // With `|delta_j| <= |r_j| / 2` the iterate is at most `1.5 |r_j|`: this refuses one whose
         // sum overflowed (which the excess's test, multiplying by it, would pass).
         let bounded = normal[j] <= 2.0 * length[j];
-        certified &= small & excess & bounded;
+        if !(small && excess && bounded) {
+            return false;
+        }
     }
-    certified
+    true
 }
 
 /// Solves `S w = b` in place for the leading `n`-by-`n` block (`n = N - M`, a constant once
