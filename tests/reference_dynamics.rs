@@ -237,11 +237,13 @@ fn projected_and_multiplier_forms_agree() {
     }
 }
 
-/// Each setting of the form solves in its own form, through `stage` and `evaluate` (each form is
-/// a copy of its own, the form a constant in it): with friction, Newton's method, which only the
-/// projected form has, takes fewer evaluations than the multiplier form's fixed-point loop
-/// (1.9 and 5.3 a stage on the run's samples, a step apart); without, the two forms' solves
-/// (`T' M T` by LDLT, the multiplier system by LU) agree to 1e-10 but not to the bit.
+/// Each setting of the form solves in its own form, through `stage` and `evaluate`, with friction
+/// and without (each form is a copy of its own, the form a constant in it; the forms agreeing,
+/// tested above, would not see a setting that ran the other copy): with friction, Newton's
+/// method, which only the projected form has, takes fewer evaluations than the multiplier form's
+/// fixed-point loop (1.9 and 5.3 a stage on the run's samples, a step apart); without, the two
+/// forms' solves (`T' M T` by LDLT, the multiplier system by LU) agree to 1e-10 but not to the
+/// bit.
 #[test]
 fn each_form_setting_solves_in_its_own_form() {
     let model = paper_4link::Model::default();

@@ -117,9 +117,10 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
 
     /// [`Simulation::stage`] compiled for AVX2, as the generated functions are: the stage's
     /// solves, Newton's friction loop and the drives are inlined into its four copies (with
-    /// friction or without, in each form: [`Simulation::stage_apart`]), so they are too (the fixed-point loop's solve, a closure,
-    /// may be compiled apart, for the baseline). It enables no FMA, and Rust does not reassociate
-    /// floating point, so it computes the baseline copy's bits (`tests/reference_dynamics.rs`).
+    /// friction or without, in each form: [`Simulation::stage_apart`]), so they are too (the
+    /// fixed-point loop's solve, a closure, may be compiled apart, for the baseline). It enables
+    /// no FMA, and Rust does not reassociate floating point, so it computes the baseline copy's
+    /// bits (`tests/reference_dynamics.rs`).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn stage_avx2<Mo: Model<N, M>, E: Forces<N>>(
