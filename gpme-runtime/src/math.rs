@@ -1,5 +1,6 @@
 //! Float functions for generated code: `std` when it is there, `libm` under `no_std`; `sin_cos`,
-//! which every joint angle goes through, from `libm` in both (see [`sin_cos`]).
+//! which every joint angle goes through, from `libm` in both (see [`sin_cos`]), and
+//! [`sin_cos_4`] for the angles of up to four coordinates in a row.
 //!
 //! Generated code calls these by absolute path so that one expansion works in both settings.
 
@@ -60,6 +61,9 @@ mod imp {
 }
 
 pub use imp::*;
+
+mod sin_cos_4;
+pub use sin_cos_4::sin_cos_4;
 
 /// Both at once, for every joint angle of the generated code: libm's (fdlibm's reduction and
 /// kernels) in both builds rather than the C library's under `std`: within 1 ulp of it

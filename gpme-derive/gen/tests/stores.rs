@@ -24,7 +24,7 @@ fn each_output_is_stored_after_the_statement_that_computes_it() {
             let words: Vec<&str> = stmt.split_whitespace().collect();
             if words.first() == Some(&"let") {
                 let names = words[1..].iter().take_while(|w| **w != "=" && **w != ":");
-                last = names.map(|w| w.trim_matches(['(', ')', ',']).to_string()).collect();
+                last = names.map(|w| w.trim_matches(['(', ')', ',', '[', ']']).to_string()).collect();
                 continue;
             }
             // `place = variable` with a place that is not a comparison or a compound assignment.

@@ -34,7 +34,7 @@ pub(super) fn body(
             None => leaves.extend(store),
         }
     }
-    let lets = prog.rust_lets(a, &sym_tokens, &after);
+    let lets = prog.rust_lets(a, &sym_tokens, &after, model.coords.len());
     let named: Vec<(String, Id)> = f.outputs.iter().zip(roots).map(|(o, id)| (o.1.clone(), *id)).collect();
     let (text, latex) = if equations { (prog.text(a, &named), prog.latex(a, &named)) } else { Default::default() };
     (quote! { #leaves #lets }, prog.ops(), text, latex)
@@ -42,10 +42,44 @@ pub(super) fn body(
 
 impl Program {
     /// Rust statements (`let`s) computing every scheduled node, statement `k` followed by
-    /// `after[k]` (the stores of the outputs it computes); `sym` renders a symbol.
-    pub fn rust_lets(&self, a: &Arena, sym: &dyn Fn(&SymKind) -> TokenStream, after: &[TokenStream]) -> TokenStream {
+    /// `after[k]` (the stores of the outputs it computes); `sym` renders a symbol. The sines
+    /// and cosines of joint angles that share a window of four of the `coords` coordinates are
+    /// one call of `sin_cos_4` at the first of their statements, followed by all their stores
+    /// ([`Program::angle_windows`]).
+    pub fn rust_lets(
+        &self,
+        a: &Arena,
+        sym: &dyn Fn(&SymKind) -> TokenStream,
+        after: &[TokenStream],
+        coords: usize,
+    ) -> TokenStream {
+        // Statement k's code with its stores: a window's call at its first statement, nothing
+        // at its other members.
+        let mut windows: Vec<Option<TokenStream>> = vec![None; self.stmts.len()];
+        for (first, start, lanes) in self.angle_windows(coords) {
+            let names = lanes.map(|lane| lane.map(|k| self.sin_cos_names(k)));
+            let lane_names = |sine: bool| {
+                names.iter().map(move |n| match n {
+                    Some((s, c)) => format_ident!("{}", if sine { s } else { c }),
+                    None => format_ident!("_"),
+                })
+            };
+            let (s, c) = (lane_names(true), lane_names(false));
+            let used = lanes.map(|lane| lane.is_some());
+            let mut call =
+                quote! { let ([#(#s),*], [#(#c),*]) = ::gpme::runtime::math::sin_cos_4(q, #start, [#(#used),*]); };
+            for k in lanes.into_iter().flatten() {
+                call.extend(after.get(k).cloned());
+                windows[k] = Some(TokenStream::new());
+            }
+            windows[first] = Some(call);
+        }
         let mut out = TokenStream::new();
         for (k, (_, op)) in self.stmts.iter().enumerate() {
+            if let Some(code) = windows[k].take() {
+                out.extend(code);
+                continue;
+            }
             let stmt = match op {
                 Op::SinCos(x) => {
                     let (s, c) = self.sin_cos_names(k);

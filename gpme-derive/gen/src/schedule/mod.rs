@@ -392,6 +392,36 @@ impl Program {
         }
     }
 
+    /// The joint angles' `SinCos` statements grouped by windows of four consecutive coordinates
+    /// of `coords` (the runtime's `sin_cos_4`, which computes four lanes for about the cost of
+    /// one call): each window's first statement, its first coordinate, and the statement at each
+    /// of its lanes. Taken from the lowest coordinate up, a window starting there (or ending at
+    /// the last coordinate); a window that would hold one angle is left to `sin_cos`, as are
+    /// all angles where there are fewer than four coordinates.
+    pub(crate) fn angle_windows(&self, coords: usize) -> Vec<(usize, usize, [Option<usize>; 4])> {
+        let mut angles: Vec<(usize, usize)> = self.joint_angle.iter().map(|(&k, &j)| (j - 1, k)).collect();
+        angles.sort_unstable();
+        let mut windows = Vec::new();
+        while let (Some(&(low, _)), Some(last)) = (angles.first(), coords.checked_sub(4)) {
+            let start = low.min(last);
+            let (inside, rest): (Vec<_>, Vec<_>) = angles.iter().partition(|(i, _)| *i < start + 4);
+            angles = rest;
+            match inside.len() {
+                // Past the last coordinate (never, for a model's own angles): no window.
+                0 => break,
+                1 => continue,
+                _ => {}
+            }
+            let mut lanes = [None; 4];
+            for (i, k) in &inside {
+                lanes[i - start] = Some(*k);
+            }
+            let first = inside.iter().map(|(_, k)| *k).min().unwrap_or_default();
+            windows.push((first, start, lanes));
+        }
+        windows
+    }
+
     /// The names of statement `k`'s sine and cosine: `s2`, `c2` for joint coordinate 2 (as the
     /// robotics texts write them), `sx{k}`, `cx{k}` for any other angle.
     pub(crate) fn sin_cos_names(&self, k: usize) -> (String, String) {

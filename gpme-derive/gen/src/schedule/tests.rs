@@ -48,3 +48,42 @@ fn a_shared_part_found_later_in_the_arena_is_computed_first() {
     });
     assert_eq!(v, Ok(vec![210.0, 70.0]));
 }
+
+/// Joint angles are grouped by windows of four coordinates from the lowest up, a window ending
+/// at the last coordinate where it would run past it; a window of one angle, an angle that is
+/// not a coordinate, and every angle of a model with fewer than four coordinates keep their
+/// own `sin_cos`.
+#[test]
+fn joint_angles_share_windows_of_four_coordinates() {
+    let mut a = Arena::new();
+    let mut roots = Vec::new();
+    let mut angle = |a: &mut Arena, x: Id| {
+        let (s, c) = (a.sin(x), a.cos(x));
+        roots.push(a.mul(&[s, c]));
+    };
+    let q = [1, 2, 3, 5, 6, 9].map(|i| (i, a.sym(&format!("q{i}"), SymKind::Coord(i))));
+    for &(_, x) in q.iter().rev() {
+        angle(&mut a, x);
+    }
+    let t = a.sym("t", SymKind::Time);
+    angle(&mut a, t);
+    let p = Program::new(&a, &roots);
+    // Each lane as the coordinate whose angle its statement takes.
+    let windows = |coords| -> Vec<(usize, [Option<usize>; 4])> {
+        let coordinate = |k: usize| p.joint_angle.get(&k).map(|j| j - 1);
+        p.angle_windows(coords)
+            .into_iter()
+            .map(|(_, start, lanes)| (start, lanes.map(|k| k.and_then(coordinate))))
+            .collect()
+    };
+    // q1, q2, q3 from 1; q5, q6 from 5; q9 alone in the window from 6.
+    assert_eq!(windows(10), [(1, [Some(1), Some(2), Some(3), None]), (5, [Some(5), Some(6), None, None])]);
+    // Each window is emitted at the first of its statements (the arena put q9's first).
+    for (first, _, lanes) in p.angle_windows(10) {
+        assert_eq!(Some(first), lanes.into_iter().flatten().min());
+    }
+    // With seven coordinates the second window ends at the last: q5, q6 at lanes 2 and 3 of
+    // the window from 3 (q9 is past the last coordinate there).
+    assert_eq!(windows(7)[1], (3, [None, None, Some(5), Some(6)]));
+    assert!(p.angle_windows(3).is_empty());
+}
