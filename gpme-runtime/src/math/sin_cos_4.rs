@@ -38,16 +38,17 @@ const fn above(w: u64) -> f64 {
 }
 
 /// `sin_cos` of `q[start..start + 4]` for the lanes that are `used` (the other lanes' values
-/// are unspecified). Where the window does not fit in `q`, each used lane is libm's call.
-/// `start` and `used` are the generated code's constants.
+/// are unspecified). Where the window does not fit in `q`, each used lane is libm's call, and
+/// one past the end is `(0, 1)`. `start` and `used` are the generated code's constants.
 #[inline(always)]
 pub fn sin_cos_4<const N: usize>(q: &[f64; N], start: usize, used: [bool; 4]) -> ([f64; 4], [f64; 4]) {
-    match q.get(start..start + 4).and_then(|w| <&[f64; 4]>::try_from(w).ok()) {
+    let tail = q.get(start..).unwrap_or_default();
+    match tail.first_chunk::<4>() {
         Some(x) => lanes(x, used),
         None => {
             let (mut s, mut c) = ([0.0; 4], [1.0; 4]);
             for i in 0..4 {
-                if let (true, Some(&x)) = (used[i], q.get(start + i)) {
+                if let (true, Some(&x)) = (used[i], tail.get(i)) {
                     (s[i], c[i]) = libm::sincos(x);
                 }
             }
@@ -183,5 +184,9 @@ mod tests {
         for i in 0..2 {
             assert_eq!((s[i], c[i]), libm::sincos(q[i]));
         }
+        // Lanes past the end have no angle: the sine and cosine of 0.
+        let (s1, c1) = libm::sincos(q[1]);
+        assert_eq!(sin_cos_4(&q, 1, [true; 4]), ([s1, 0.0, 0.0, 0.0], [c1, 1.0, 1.0, 1.0]));
+        assert_eq!(sin_cos_4(&q, usize::MAX, [true; 4]), ([0.0; 4], [1.0; 4]));
     }
 }
