@@ -56,7 +56,8 @@ impl Program {
         // Statement k's code with its stores: a window's call at its first statement, nothing
         // at its other members.
         let mut windows: Vec<Option<TokenStream>> = vec![None; self.stmts.len()];
-        for (first, start, lanes) in self.angle_windows(coords) {
+        for (start, lanes) in self.angle_windows(coords) {
+            let Some(first) = lanes.into_iter().flatten().min() else { continue };
             let names = lanes.map(|lane| lane.map(|k| self.sin_cos_names(k)));
             let lane_names = |sine: bool| {
                 names.iter().map(move |n| match n {

@@ -394,11 +394,10 @@ impl Program {
 
     /// The joint angles' `SinCos` statements grouped by windows of four consecutive coordinates
     /// of `coords` (the runtime's `sin_cos_4`, which computes four lanes for about the cost of
-    /// one call): each window's first statement, its first coordinate, and the statement at each
-    /// of its lanes. Taken from the lowest coordinate up, a window starting there (or ending at
+    /// one call): each window's first coordinate and the statement at each of its lanes. Taken from the lowest coordinate up, a window starting there (or ending at
     /// the last coordinate); a window that would hold one angle is left to `sin_cos`, as are
     /// all angles where there are fewer than four coordinates.
-    pub(crate) fn angle_windows(&self, coords: usize) -> Vec<(usize, usize, [Option<usize>; 4])> {
+    pub(crate) fn angle_windows(&self, coords: usize) -> Vec<(usize, [Option<usize>; 4])> {
         let mut angles: Vec<(usize, usize)> = self.joint_angle.iter().map(|(&k, &j)| (j - 1, k)).collect();
         angles.sort_unstable();
         let mut windows = Vec::new();
@@ -416,8 +415,7 @@ impl Program {
             for (i, k) in &inside {
                 lanes[i - start] = Some(*k);
             }
-            let first = inside.iter().map(|(_, k)| *k).min().unwrap_or_default();
-            windows.push((first, start, lanes));
+            windows.push((start, lanes));
         }
         windows
     }

@@ -73,15 +73,11 @@ fn joint_angles_share_windows_of_four_coordinates() {
         let coordinate = |k: usize| p.joint_angle.get(&k).map(|j| j - 1);
         p.angle_windows(coords)
             .into_iter()
-            .map(|(_, start, lanes)| (start, lanes.map(|k| k.and_then(coordinate))))
+            .map(|(start, lanes)| (start, lanes.map(|k| k.and_then(coordinate))))
             .collect()
     };
     // q1, q2, q3 from 1; q5, q6 from 5; q9 alone in the window from 6.
     assert_eq!(windows(10), [(1, [Some(1), Some(2), Some(3), None]), (5, [Some(5), Some(6), None, None])]);
-    // Each window is emitted at the first of its statements (the arena put q9's first).
-    for (first, _, lanes) in p.angle_windows(10) {
-        assert_eq!(Some(first), lanes.into_iter().flatten().min());
-    }
     // With seven coordinates the second window ends at the last: q5, q6 at lanes 2 and 3 of
     // the window from 3 (q9 is past the last coordinate there).
     assert_eq!(windows(7)[1], (3, [None, None, Some(5), Some(6)]));
