@@ -128,7 +128,7 @@ fn within_factor(x: f64, quoted: f64, f: f64) -> bool {
 
 /// The README's reference-dynamics figures, each in a window around the quoted value:
 /// "Largest |Phi|: 4.3e-11 without friction and 1.8e-11 with it, unstabilised; 1e-12 with
-/// projection", "At most 2 friction iterations per stage (1.22 on average ...), and no stage
+/// projection", "At most 2 friction iterations per stage (1.17 on average ...), and no stage
 /// handed from Newton's method to the fixed-point loop", "Halving h changes q(1 s) by 1.6e-8
 /// without friction and 5.3e-8 with it".
 #[test]
@@ -151,7 +151,7 @@ fn paper_study_reproduces_the_readme_figures() {
             let n = case.max_friction_iterations;
             assert_eq!(n, 2, "friction iterations per stage");
             let mean = case.mean_friction_iterations;
-            assert!((mean - 1.22).abs() < 0.01, "{mean} friction iterations per stage on average");
+            assert!((mean - 1.17).abs() < 0.01, "{mean} friction iterations per stage on average");
             assert_eq!(case.friction_fallbacks, 0, "Newton's method gave up in some stages");
         } else {
             assert_eq!(case.max_friction_iterations, 0);

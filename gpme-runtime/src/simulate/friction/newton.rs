@@ -134,9 +134,7 @@ pub(super) fn resolve<const N: usize, const M: usize>(
         for r in 0..n {
             y[r] += z[r];
         }
-        if evaluation < limit
-            && certified(&reaction, &squared, &f_new, &fb, &z, n, &normal, settings.friction_tolerance)
-        {
+        if evaluation < limit && certified(&reaction, &squared, &fb, &z, n, &normal, settings.friction_tolerance) {
             found = Some((normal, evaluation));
             break;
         }
@@ -154,22 +152,22 @@ pub(super) fn resolve<const N: usize, const M: usize>(
 }
 
 /// Whether the next evaluation would meet the tolerance, known without it: the step moves
-/// reaction `r_j` by `delta_j = F_j z`, and the Newton iterate is `|r_j| + r_j' delta_j / |r_j|`,
-/// the norm linearised at `r_j`. The norm is convex, so the next evaluation's `|r_j + delta_j|` is
-/// at least that, and exceeds it by exactly `|delta_perp|^2 / (|r_j + delta_j| + |r_j| + r_j'
-/// delta_j / |r_j|)`, with `|delta_perp| = |r_j x delta_j| / |r_j|` the part of the step across
-/// `r_j`; where `|delta_j| <= |r_j| / 2` the denominator is at least `|r_j|`, so the excess is at
-/// most `(r_j x delta_j)^2 / |r_j|^3`. Where that is within `tol (1 + f_n_j)` at every joint, the
-/// next change would be too (it divides by `1 + |r_j + delta_j|`, no less), and the iterate is
-/// the fixed point the evaluation would confirm. Multiplications only (no square root or
-/// division); a NaN fails the comparisons. Checked only where the loop has an evaluation left
-/// (`evaluation < limit`), so that it replaces exactly the evaluation it makes unnecessary.
-#[allow(clippy::too_many_arguments)]
+/// reaction `r_j` by `delta_j = F_j z`, and the Newton iterate is `n_j = |r_j| + r_j' delta_j /
+/// |r_j|`, the norm linearised at `r_j`, which is `r_j + delta_j` projected on `r_j`. So
+/// `|r_j + delta_j|^2 = n_j^2 + |delta_perp|^2`, with `|delta_perp| = |r_j x delta_j| / |r_j|`
+/// the part of the step across `r_j`, and where `n_j > 0` the next evaluation exceeds the iterate
+/// by `|delta_perp|^2 / (|r_j + delta_j| + n_j)`, at most `|delta_perp|^2 / (2 n_j)` (the
+/// projection is no longer than the vector): `(r_j x delta_j)^2 / (2 n_j |r_j|^2)`, which
+/// is the excess itself within a factor `1 + excess / (2 n_j)`. Where that is within
+/// `tol (1 + n_j)` at every joint, the next change would be too (it divides by `1 + |r_j +
+/// delta_j|`, no less), and the iterate is the fixed point the evaluation would confirm.
+/// Multiplications only (no square root or division); a NaN fails the comparisons. Checked only
+/// where the loop has an evaluation left (`evaluation < limit`), so that it replaces exactly the
+/// evaluation it makes unnecessary.
 #[inline(always)]
 fn certified<const N: usize>(
     reaction: &[[f64; 2]; N],
     squared: &[f64; N],
-    length: &[f64; N],
     fb: &[[[f64; N]; 2]; N],
     z: &[f64; N],
     n: usize,
@@ -177,8 +175,8 @@ fn certified<const N: usize>(
     tolerance: f64,
 ) -> bool {
     // A joint at a time, each refusing at once: combined across the joints without a branch,
-    // the twelve tests were vectorised and their masks packed into one in a chain of shuffles
-    // that the stage's exit waited on (BENCHMARKS.md); the branches are predicted.
+    // the tests were vectorised and their masks packed into one in a chain of shuffles that the
+    // stage's exit waited on (BENCHMARKS.md); the branches are predicted.
     for j in 0..N {
         let (mut dx, mut dy) = (0.0, 0.0);
         for r in 0..n {
@@ -186,15 +184,11 @@ fn certified<const N: usize>(
             dy += fb[j][1][r] * z[r];
         }
         let cross = reaction[j][0] * dy - reaction[j][1] * dx;
-        let small = 4.0 * (dx * dx + dy * dy) <= squared[j];
-        // The bound's side overflows for reactions above about 1e79, where it would pass any
-        // step: refused there.
-        let within = tolerance * (1.0 + normal[j]) * squared[j] * length[j];
-        let excess = cross * cross <= within && within < f64::INFINITY;
-        // With `|delta_j| <= |r_j| / 2` the iterate is at most `1.5 |r_j|`: this refuses one whose
-        // sum overflowed (which the excess's test, multiplying by it, would pass).
-        let bounded = normal[j] <= 2.0 * length[j];
-        if !(small && excess && bounded) {
+        // A step that reverses a reaction (`n_j <= 0`) has the norm's kink between; the bound's
+        // side overflows for reactions above about 1e79, or for an iterate that overflowed,
+        // where it would pass any step: both refused.
+        let within = 2.0 * tolerance * (1.0 + normal[j]) * squared[j] * normal[j];
+        if !(cross * cross <= within && within < f64::INFINITY && normal[j] > 0.0) {
             return false;
         }
     }
@@ -299,7 +293,7 @@ mod tests {
                     normal[j] = length[j] + (x * dx + y * dy) / length[j];
                     next_length[j] = (x + dx).hypot(y + dy);
                 }
-                if certified(&reaction, &squared, &length, &fb, &z, 2, &normal, tolerance) {
+                if certified(&reaction, &squared, &fb, &z, 2, &normal, tolerance) {
                     count += 1;
                     for j in 0..3 {
                         let excess = next_length[j] - normal[j];
@@ -317,28 +311,34 @@ mod tests {
             }
         }
         // A step that reverses a reaction moves it along itself (no part across it), yet the
-        // norm's kink lies between: `|r + F z| = 0.5` where the iterate is `-0.5`.
-        let reverses = certified(&[[1.0, 0.0]], &[1.0], &[1.0], &[[[1.0], [0.0]]], &[-1.5], 1, &[-0.5], tolerance);
-        assert!(!reverses);
+        // norm's kink lies between: `|r + F z|` is 0.5 where the iterate is -0.5, and 2 where
+        // it is -2 (which the bound's side, positive there, would pass).
+        for (step, iterate) in [(-1.5, -0.5), (-3.0, -2.0)] {
+            let reverses = certified(&[[1.0, 0.0]], &[1.0], &[[[1.0], [0.0]]], &[step], 1, &[iterate], tolerance);
+            assert!(!reverses, "{step}");
+        }
         // An iterate that overflowed is refused although the bound, multiplied by it, holds.
-        let step =
-            |normal| certified(&[[1.0, 0.0]], &[1.0], &[1.0], &[[[1.0], [0.0]]], &[1e-12], 1, &[normal], tolerance);
+        let step = |normal| certified(&[[1.0, 0.0]], &[1.0], &[[[1.0], [0.0]]], &[1e-12], 1, &[normal], tolerance);
         assert!(step(1.0 + 1e-12) && !step(f64::INFINITY));
         // So is a step across a reaction so large that the bound's side overflows: the next
         // change would be about 0.07.
-        let across = certified(&[[1e80, 0.0]], &[1e160], &[1e80], &[[[0.0], [1.0]]], &[4e79], 1, &[1e80], tolerance);
+        let across = certified(&[[1e80, 0.0]], &[1e160], &[[[0.0], [1.0]]], &[4e79], 1, &[1e80], tolerance);
         assert!(!across);
-        // At the edge of `|delta| <= |r| / 2`, with a part across `r` that puts the next change
-        // at 0.99975 of the tolerance: certified; a little past it, where the next change is
-        // 1.0067 of the tolerance, refused (by the test on `|delta|`, which a looser one would
-        // not refuse). Joint 1 is moved by neither coordinate.
+        // The bound is the next change to within its own relative size: a step whose part across
+        // `r` puts the bound at 0.999 of the tolerance is certified and one at 1.001 refused, as
+        // the next evaluation decides, for a step across `r` alone and one that also halves it
+        // (a bound with `|r|` for `2 n`, or `4 n`, decides one of them otherwise). Joint 1 is
+        // moved by neither coordinate.
         let identity = [[[1.0, 0.0], [0.0, 1.0]], [[0.0; 2]; 2]];
-        for (z, yes) in [([-0.4999, 1.5e-10f64.sqrt()], true), ([-0.505, 1.49e-10f64.sqrt()], false)] {
-            let normal = [1.0 + z[0], 1.0];
-            let r = [[1.0, 0.0]; 2];
-            assert_eq!(certified(&r, &[1.0; 2], &[1.0; 2], &identity, &z, 2, &normal, tolerance), yes, "{z:?}");
-            let next = (1.0 + z[0]).hypot(z[1]);
-            assert_eq!((next - normal[0]) / (1.0 + next) <= tolerance, yes, "{z:?}");
+        for along in [0.0, -0.5] {
+            for (k, yes) in [(0.999, true), (1.001, false)] {
+                let n = 1.0 + along;
+                let z = [along, (k * 2.0 * tolerance * (1.0 + n) * n).sqrt()];
+                let (normal, r) = ([n, 1.0], [[1.0, 0.0]; 2]);
+                assert_eq!(certified(&r, &[1.0; 2], &identity, &z, 2, &normal, tolerance), yes, "{z:?}");
+                let next = (1.0 + z[0]).hypot(z[1]);
+                assert_eq!((next - normal[0]) / (1.0 + next) <= tolerance, yes, "{z:?}");
+            }
         }
     }
 
