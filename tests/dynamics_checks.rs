@@ -1,7 +1,7 @@
 //! Checks of generated models on their own: finite differences, symmetry and definiteness of M,
 //! energy, and the planar arm's textbook closed form.
 
-use gpme::runtime::{Model, PointKinematics, Projected, Terms};
+use gpme::runtime::{Model, NormalForceMap, PointKinematics, Projected, Terms};
 use gpme_models::{panda, paper_4link, planar_2r, puma560};
 use gpme_tests::{rel_diff, Rng};
 use nalgebra::DMatrix;
@@ -229,7 +229,7 @@ fn time_dependent_constraint_terms_match_finite_differences() {
 }
 
 /// `f0 + f1 qdd` reproduces the Newton-Euler joint forces; the one-pass
-/// `terms_and_joint_force_map` gives what `terms` and `joint_force_map` give apart.
+/// `terms_and_normal_force_map` gives what `terms` and `joint_force_map` give apart.
 fn check_force_map<const N: usize, const M: usize>(model: &impl Model<N, M>, seed: u64) {
     let mut rng = Rng::new(seed);
     for _ in 0..50 {
@@ -240,17 +240,18 @@ fn check_force_map<const N: usize, const M: usize>(model: &impl Model<N, M>, see
         model.joint_force_map(&q, &qd, &mut f0, &mut f1);
         let (mut terms, mut both) = (Terms::<N, M>::default(), Terms::<N, M>::default());
         model.terms(&q, &qd, 0.3, &mut terms);
-        let (mut g0, mut g1) = ([[0.0; 3]; N], [[[0.0; N]; 3]; N]);
-        model.terms_and_joint_force_map(&q, &qd, 0.3, &mut both, &mut g0, &mut g1);
+        let mut normal = nan_normal_map::<N>();
+        model.terms_and_normal_force_map(&q, &qd, 0.3, &mut both, &mut normal);
         let flat = |t: &Terms<N, M>| -> Vec<f64> {
             let rows = t.mass.iter().flatten().chain(t.a.iter().flatten());
             rows.chain(&t.coriolis).chain(&t.gravity).chain(&t.b).copied().collect()
         };
         assert!(rel_diff(&flat(&both), &flat(&terms)) < 1e-13, "terms in one pass with the force map");
-        let map = |f0: &[[f64; 3]; N], f1: &[[[f64; N]; 3]; N]| -> Vec<f64> {
-            f0.iter().flatten().chain(f1.iter().flatten().flatten()).copied().collect()
-        };
-        assert!(rel_diff(&map(&g0, &g1), &map(&f0, &f1)) < 1e-13, "the force map in one pass with the terms");
+        let apart = NormalForceMap::from_joint_force_map(&f0, &f1);
+        assert!(
+            rel_diff(&flat_map(&normal), &flat_map(&apart)) < 1e-13,
+            "the normal-force map in one pass with the terms"
+        );
         let mut w = [gpme::Wrench::default(); N];
         model.joint_wrenches(&q, &qd, &qdd, &mut w);
         for i in 0..N {
@@ -304,9 +305,18 @@ fn nan_terms<const N: usize, const M: usize>() -> Terms<N, M> {
     Terms { mass: [[nan; N]; N], coriolis: [nan; N], gravity: [nan; N], a: [[nan; N]; M], b: [nan; M] }
 }
 
+/// A map every entry of which a call must write (a stage keeps it from one state to the next).
+fn nan_normal_map<const N: usize>() -> NormalForceMap<N> {
+    NormalForceMap { f0: [[f64::NAN; 2]; N], f1: [[[f64::NAN; N]; 2]; N] }
+}
+
+fn flat_map<const N: usize>(map: &NormalForceMap<N>) -> Vec<f64> {
+    map.f0.iter().flatten().chain(map.f1.iter().flatten().flatten()).copied().collect()
+}
+
 /// The projection of eq. (12) a generated model computes with its terms (`K_dc^-1` by its
 /// adjugate) is the runtime's numeric projection of those terms (by LU), field by field; the
-/// one-pass versions give what `terms` and `terms_and_joint_force_map` give; and whichever
+/// one-pass versions give what `terms` and `terms_and_normal_force_map` give; and whichever
 /// projection a stage uses, its solve is the multiplier form's `qdd` (block elimination on the
 /// terms, no split). `projects` says whether the model computes the projection (one to three
 /// constraints) or leaves it to the runtime.
@@ -332,20 +342,20 @@ fn check_projection<const N: usize, const M: usize>(model: &impl Model<N, M>, pr
         let (mut one, mut generated) = (nan_terms::<N, M>(), Projected::<N, M>::default());
         assert_eq!(model.projected_terms(&q, &qd, t, &mut one, &mut generated), projects);
         let (mut two, mut with_map) = (nan_terms::<N, M>(), Projected::<N, M>::default());
-        let (mut f0, mut f1) = ([[f64::NAN; 3]; N], [[[f64::NAN; N]; 3]; N]);
-        let claimed = model.projected_terms_and_joint_force_map(&q, &qd, t, &mut two, &mut with_map, &mut f0, &mut f1);
+        let mut normal = nan_normal_map::<N>();
+        let claimed = model.projected_terms_and_normal_force_map(&q, &qd, t, &mut two, &mut with_map, &mut normal);
         assert_eq!(claimed, projects);
         if projects {
             assert!(rel_diff(&flat_terms(&one), &flat_terms(&terms)) < 1e-13, "terms with the projection");
             assert!(rel_diff(&flat_terms(&two), &flat_terms(&terms)) < 1e-13, "terms with projection and map");
-            let (mut g0, mut g1) = ([[f64::NAN; 3]; N], [[[f64::NAN; N]; 3]; N]);
-            let mut three = nan_terms::<N, M>();
-            model.terms_and_joint_force_map(&q, &qd, t, &mut three, &mut g0, &mut g1);
+            let (mut apart, mut three) = (nan_normal_map::<N>(), nan_terms::<N, M>());
+            model.terms_and_normal_force_map(&q, &qd, t, &mut three, &mut apart);
             assert!(rel_diff(&flat_terms(&three), &flat_terms(&terms)) < 1e-13, "terms with the map");
-            let map = |f0: &[[f64; 3]; N], f1: &[[[f64; N]; 3]; N]| -> Vec<f64> {
-                f0.iter().flatten().chain(f1.iter().flatten().flatten()).copied().collect()
-            };
-            assert!(rel_diff(&map(&f0, &f1), &map(&g0, &g1)) < 1e-13, "the force map with the projection");
+            assert!(flat_map(&normal).iter().all(|x| x.is_finite()), "the map left an entry unwritten");
+            assert!(
+                rel_diff(&flat_map(&normal), &flat_map(&apart)) < 1e-13,
+                "the normal-force map with the projection"
+            );
         }
         let mut numeric = Projected::<N, M>::default();
         if project(&terms, &split, &mut numeric).is_err() {
@@ -434,9 +444,9 @@ fn the_avx2_copy_computes_the_baseline_copys_bits() {
                 let qdd: [f64; $n] = arr(&rng.vec($n, -9.0, 9.0));
                 let t = rng.uniform(0.0, 1.0);
                 let (mut a, mut b) = (Terms::<$n, $m>::default(), Terms::<$n, $m>::default());
-                let (mut fa, mut fb) = (([[0.0; 3]; $n], [[[0.0; $n]; 3]; $n]), ([[0.0; 3]; $n], [[[0.0; $n]; 3]; $n]));
-                $model::terms_and_joint_force_map(&p, &q, &qd, t, &path, &mut a, &mut fa.0, &mut fa.1);
-                $model::portable::terms_and_joint_force_map(&p, &q, &qd, t, &path, &mut b, &mut fb.0, &mut fb.1);
+                let (mut fa, mut fb) = (NormalForceMap::<$n>::default(), NormalForceMap::<$n>::default());
+                $model::terms_and_normal_force_map(&p, &q, &qd, t, &path, &mut a, &mut fa);
+                $model::portable::terms_and_normal_force_map(&p, &q, &qd, t, &path, &mut b, &mut fb);
                 assert_eq!(format!("{a:?} {fa:?}"), format!("{b:?} {fb:?}"), "{} at {q:?}", stringify!($model));
                 let (mut ia, mut ib) = ([0.0; $n], [0.0; $n]);
                 $model::inverse_dynamics(&p, &q, &qd, &qdd, &mut ia);

@@ -35,13 +35,13 @@ fn operation_counts_stay_within_their_budgets() {
     assert!(ops(&gpme_models::puma560::INFO, "terms") <= 535);
 }
 
-/// A stage with friction takes the terms and the joint-force map from one generated function;
-/// it is worth having only while the two share work.
+/// A stage with friction takes the terms and the normal-force map from one generated function;
+/// it is worth having only while the two share work (the map is part of `joint_force_map`).
 #[test]
-fn the_terms_and_the_joint_force_map_share_their_work() {
+fn the_terms_and_the_normal_force_map_share_their_work() {
     for info in [&gpme_models::paper_4link::INFO, &gpme_models::puma560::INFO, &gpme_models::panda::INFO] {
         let (terms, map) = (ops(info, "terms"), ops(info, "joint_force_map"));
-        let both = ops(info, "terms_and_joint_force_map");
+        let both = ops(info, "terms_and_normal_force_map");
         eprintln!("{}: terms {terms} + joint_force_map {map} = {} -> {both} in one pass", info.name, terms + map);
         assert!(both < terms + map, "{}: {both} against {terms} + {map}", info.name);
     }
@@ -83,7 +83,7 @@ fn the_generated_projection_costs_less_than_the_numeric_one() {
     for (info, n_all, m) in models {
         let extra = ops(info, "projected_terms").saturating_sub(ops(info, "terms"));
         let with_map =
-            ops(info, "projected_terms_and_joint_force_map").saturating_sub(ops(info, "terms_and_joint_force_map"));
+            ops(info, "projected_terms_and_normal_force_map").saturating_sub(ops(info, "terms_and_normal_force_map"));
         let by_runtime = numeric(n_all, m);
         eprintln!("{}: the projection adds {extra} (with the map {with_map}); numerically {by_runtime}", info.name);
         assert!(extra < by_runtime && with_map < by_runtime, "{}: {extra}, {with_map} against {by_runtime}", info.name);

@@ -41,8 +41,8 @@ pub use gpme_pattern as pattern;
 pub use drive::{Drive, Forces, Profile};
 pub use lugre::LuGre;
 pub use model::{
-    fixed_split, Convention, FixedSplit, JointKind, Model, ModelInfo, OpCounts, ParamInfo, PointInfo, PointKinematics,
-    Projected, Terms, UnknownParam, Untimed, Wrench,
+    fixed_split, Convention, FixedSplit, JointKind, Model, ModelInfo, NormalForceMap, OpCounts, ParamInfo, PointInfo,
+    PointKinematics, Projected, Terms, UnknownParam, Untimed, Wrench,
 };
 #[cfg(feature = "std")]
 pub use record::VecRecorder;

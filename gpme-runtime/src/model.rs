@@ -175,6 +175,36 @@ impl Wrench {
     }
 }
 
+/// The joint forces' components across the joint axes (x and y of [`Wrench::force`]) as an
+/// affine map of `qdd` at one state: joint `i`'s normal force `f_n` of eq. (8) is `|f0[i] +
+/// f1[i] qdd|`. What the friction loop reads of Newton-Euler; the axial component, which no
+/// friction reads, is left out, so a generated model does not compute what only it needs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NormalForceMap<const N: usize> {
+    pub f0: [[f64; 2]; N],
+    pub f1: [[[f64; N]; 2]; N],
+}
+
+impl<const N: usize> Default for NormalForceMap<N> {
+    fn default() -> Self {
+        NormalForceMap { f0: [[0.0; 2]; N], f1: [[[0.0; N]; 2]; N] }
+    }
+}
+
+impl<const N: usize> NormalForceMap<N> {
+    /// The components across the joint axes of a joint-force map ([`Model::joint_force_map`]).
+    pub fn from_joint_force_map(f0: &[[f64; 3]; N], f1: &[[[f64; N]; 3]; N]) -> Self {
+        let mut map = NormalForceMap::default();
+        for i in 0..N {
+            for r in 0..2 {
+                map.f0[i][r] = f0[i][r];
+                map.f1[i][r] = f1[i][r];
+            }
+        }
+        map
+    }
+}
+
 /// The terms of eq. (12) at one state: `M qdd + h + g = Q` and `A qdd + b = 0`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Terms<const N: usize, const M: usize> {
@@ -282,19 +312,21 @@ pub trait Model<const N: usize, const M: usize>: Sync {
     /// `force_i = f0[i] + f1[i] qdd`. Newton-Euler is linear in `qdd`, so a loop that varies
     /// only `qdd` (the friction loop) evaluates this once per state.
     fn joint_force_map(&self, q: &[f64; N], qd: &[f64; N], f0: &mut [[f64; 3]; N], f1: &mut [[[f64; N]; 3]; N]);
-    /// [`Model::terms`] and [`Model::joint_force_map`] at one state, what a stage with friction
-    /// needs; generated models compute both in one pass, sharing what they have in common.
-    fn terms_and_joint_force_map(
+    /// [`Model::terms`] and the [`NormalForceMap`] of [`Model::joint_force_map`] at one state,
+    /// what a stage with friction needs; generated models compute both in one pass, sharing what
+    /// they have in common.
+    fn terms_and_normal_force_map(
         &self,
         q: &[f64; N],
         qd: &[f64; N],
         t: f64,
         out: &mut Terms<N, M>,
-        f0: &mut [[f64; 3]; N],
-        f1: &mut [[[f64; N]; 3]; N],
+        map: &mut NormalForceMap<N>,
     ) {
         self.terms(q, qd, t, out);
-        self.joint_force_map(q, qd, f0, f1);
+        let (mut f0, mut f1) = ([[0.0; 3]; N], [[[0.0; N]; 3]; N]);
+        self.joint_force_map(q, qd, &mut f0, &mut f1);
+        *map = NormalForceMap::from_joint_force_map(&f0, &f1);
     }
     /// What a recorded sample reads at one state: [`Model::constraints`],
     /// [`Model::constraint_jacobian`] and the kinetic and potential energies (returned in that
@@ -330,20 +362,18 @@ pub trait Model<const N: usize, const M: usize>: Sync {
         let _ = (q, qd, t, out, projected);
         false
     }
-    /// [`Model::projected_terms`] and [`Model::joint_force_map`] in one pass, what a stage with
+    /// [`Model::projected_terms`] and the [`NormalForceMap`] in one pass, what a stage with
     /// friction needs; `false` as there.
-    #[allow(clippy::too_many_arguments)]
-    fn projected_terms_and_joint_force_map(
+    fn projected_terms_and_normal_force_map(
         &self,
         q: &[f64; N],
         qd: &[f64; N],
         t: f64,
         out: &mut Terms<N, M>,
         projected: &mut Projected<N, M>,
-        f0: &mut [[f64; 3]; N],
-        f1: &mut [[[f64; N]; 3]; N],
+        map: &mut NormalForceMap<N>,
     ) -> bool {
-        let _ = (q, qd, t, out, projected, f0, f1);
+        let _ = (q, qd, t, out, projected, map);
         false
     }
     /// Joint wrenches by Newton-Euler at `(q, qd, qdd)` with gravity.

@@ -18,7 +18,7 @@ fn joint_angles_in_one_window_are_one_call() {
         // psi1, psi2 and psi3 are q[0..3]; z4, the fourth lane, is prismatic.
         if name == "paper_4link" {
             let call = "let ([s1 , s2 , s3 , _] , [c1 , c2 , c3 , _]) = :: gpme :: runtime :: math :: sin_cos_4 (q , 0usize , [true , true , true , false]) ;";
-            for f in ["terms", "projected_terms_and_joint_force_map"] {
+            for f in ["terms", "projected_terms_and_normal_force_map"] {
                 // The body both copies run (the dispatcher computes nothing).
                 let bodies: Vec<&str> =
                     functions(&code).filter(|(g, b)| *g == f && b.contains("sin_cos")).map(|(_, b)| b).collect();

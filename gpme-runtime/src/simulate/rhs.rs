@@ -1,12 +1,12 @@
 //! The right-hand side at one state: eq. (12) with drives, extra forces and LuGre friction.
 //!
 //! One generated call gives `M, h, g, A, b` and eq. (12) projected onto the model's split
-//! (`projected_terms`; with friction `projected_terms_and_joint_force_map`, which adds the
-//! joint-force map); a model that does not project gives its terms and [`gpme::project`] projects
+//! (`projected_terms`; with friction `projected_terms_and_normal_force_map`, which adds the
+//! normal-force map); a model that does not project gives its terms and [`gpme::project`] projects
 //! them. The projection is factorised once (or the multiplier form is used, see [`Form`]); the
 //! friction loop then works on the solve's affine response to the forces (Newton's method,
 //! [`gpme::Response`]) or re-solves for new forces (the fixed point).
-//! The warm start of that loop and scratch (the terms, the projection and the force map, which
+//! The warm start of that loop and scratch (the terms, the projection and the normal-force map, which
 //! every call writes in full) are all that is kept between calls, which is why this is a method
 //! of the workspace [`Simulation`] rather than a free function.
 
@@ -215,22 +215,14 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             false => None,
         };
         // One pass gives the terms, the projection of eq. (12) where the model computes it, and
-        // (the friction loop needs it at this state too) the joint-force map.
+        // (the friction loop needs it at this state too) the normal-force map.
         let (terms, projected, map) = (&mut self.terms, &mut self.projected, &mut self.map);
         let (lugre_and_map, have_projection) = match friction {
             Some(lugre) => {
-                let have = PROJECTED
-                    && model.projected_terms_and_joint_force_map(
-                        &s.q,
-                        &s.qd,
-                        s.t,
-                        terms,
-                        projected,
-                        &mut map.f0,
-                        &mut map.f1,
-                    );
+                let have =
+                    PROJECTED && model.projected_terms_and_normal_force_map(&s.q, &s.qd, s.t, terms, projected, map);
                 if !have {
-                    model.terms_and_joint_force_map(&s.q, &s.qd, s.t, terms, &mut map.f0, &mut map.f1);
+                    model.terms_and_normal_force_map(&s.q, &s.qd, s.t, terms, map);
                 }
                 (Some((lugre, &*map)), have)
             }

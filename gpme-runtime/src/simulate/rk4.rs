@@ -2,13 +2,12 @@
 //! every step. A fixed step because the paper's study uses one (`h = 1e-4 s`) and because the
 //! recorded samples then line up in time across cases.
 
-use super::friction::ForceMap;
 use super::stabilize::project;
 use super::{finite, Problem, Settings, SimError, Stabilization};
 use crate::drive::Forces;
 use crate::record::{Recorder, Sample};
 use crate::state::{RightHandSide, Stage, State};
-use crate::{Model, Projected, Terms};
+use crate::{Model, NormalForceMap, Projected, Terms};
 
 /// Workspace of a run: the warm start of the friction loop and the run's statistics. It owns
 /// neither the problem nor the state (both are passed in), so one workspace serves a controller
@@ -30,11 +29,11 @@ pub struct Simulation<const N: usize, const M: usize> {
     /// ([`super::FrictionSolver::Newton`]).
     pub friction_fallbacks: usize,
     pub steps: usize,
-    /// Scratch for a stage's terms, projection of eq. (12) and joint-force map, kept so that a
+    /// Scratch for a stage's terms, projection of eq. (12) and normal-force map, kept so that a
     /// stage does not clear them: every entry a solve reads is written first.
     pub(super) terms: Terms<N, M>,
     pub(super) projected: Projected<N, M>,
-    pub(super) map: ForceMap<N>,
+    pub(super) map: NormalForceMap<N>,
 }
 
 impl<const N: usize, const M: usize> Simulation<N, M> {
@@ -50,7 +49,7 @@ impl<const N: usize, const M: usize> Simulation<N, M> {
             steps: 0,
             terms: Terms::default(),
             projected: Projected::default(),
-            map: ForceMap { f0: [[0.0; 3]; N], f1: [[[0.0; N]; 3]; N] },
+            map: NormalForceMap::default(),
         }
     }
 

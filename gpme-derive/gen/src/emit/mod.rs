@@ -81,7 +81,7 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
         // formulas (`dynamics/projection.rs`) are not printed, only counted.
         let printed = !matches!(
             fname,
-            "terms_and_joint_force_map" | "sample_terms" | "projected_terms" | "projected_terms_and_joint_force_map"
+            "terms_and_normal_force_map" | "sample_terms" | "projected_terms" | "projected_terms_and_normal_force_map"
         );
         if options.equations && printed {
             text.push_str(&format!("## {fname} ({adds} adds, {muls} muls, {divs} divs, {calls} calls)\n{t}\n"));
@@ -109,14 +109,14 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
             "inverse_dynamics" => {
                 quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], out: &mut [f64; N]) }
             }
-            "terms_and_joint_force_map" => {
-                quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, path: &::gpme::runtime::PathParameter, out: &mut ::gpme::runtime::Terms<N, M>, f0: &mut [[f64; 3]; N], f1: &mut [[[f64; N]; 3]; N]) }
+            "terms_and_normal_force_map" => {
+                quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, path: &::gpme::runtime::PathParameter, out: &mut ::gpme::runtime::Terms<N, M>, map: &mut ::gpme::runtime::NormalForceMap<N>) }
             }
             "projected_terms" => {
                 quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, path: &::gpme::runtime::PathParameter, out: &mut ::gpme::runtime::Terms<N, M>, projected: &mut ::gpme::runtime::Projected<N, M>) }
             }
-            "projected_terms_and_joint_force_map" => {
-                quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, path: &::gpme::runtime::PathParameter, out: &mut ::gpme::runtime::Terms<N, M>, projected: &mut ::gpme::runtime::Projected<N, M>, f0: &mut [[f64; 3]; N], f1: &mut [[[f64; N]; 3]; N]) }
+            "projected_terms_and_normal_force_map" => {
+                quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, path: &::gpme::runtime::PathParameter, out: &mut ::gpme::runtime::Terms<N, M>, projected: &mut ::gpme::runtime::Projected<N, M>, map: &mut ::gpme::runtime::NormalForceMap<N>) }
             }
             "sample_terms" => {
                 quote! { (p: &Params, q: &[f64; N], qd: &[f64; N], t: f64, path: &::gpme::runtime::PathParameter, phi: &mut [f64; M], a: &mut [[f64; N]; M], phi_t: &mut [f64; M], energy: &mut [f64; 2]) }
@@ -191,8 +191,8 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
                 projected_terms(&self.params, q, qd, t, &self.path(t), out, projected);
                 true
             }
-            #[inline] fn projected_terms_and_joint_force_map(&self, q: &[f64; N], qd: &[f64; N], t: f64, out: &mut ::gpme::runtime::Terms<N, M>, projected: &mut ::gpme::runtime::Projected<N, M>, f0: &mut [[f64; 3]; N], f1: &mut [[[f64; N]; 3]; N]) -> bool {
-                projected_terms_and_joint_force_map(&self.params, q, qd, t, &self.path(t), out, projected, f0, f1);
+            #[inline] fn projected_terms_and_normal_force_map(&self, q: &[f64; N], qd: &[f64; N], t: f64, out: &mut ::gpme::runtime::Terms<N, M>, projected: &mut ::gpme::runtime::Projected<N, M>, map: &mut ::gpme::runtime::NormalForceMap<N>) -> bool {
+                projected_terms_and_normal_force_map(&self.params, q, qd, t, &self.path(t), out, projected, map);
                 true
             }
         },
@@ -374,7 +374,7 @@ pub fn generate(model: &Model, eq: &Equations, options: Options) -> TokenStream 
                 #[inline] fn potential_energy(&self, q: &[f64; N]) -> f64 { potential_energy(&self.params, q) }
                 #[inline] fn inverse_dynamics(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], tau: &mut [f64; N]) { inverse_dynamics(&self.params, q, qd, qdd, tau) }
                 #[inline] fn joint_force_map(&self, q: &[f64; N], qd: &[f64; N], f0: &mut [[f64; 3]; N], f1: &mut [[[f64; N]; 3]; N]) { joint_force_map(&self.params, q, qd, f0, f1) }
-                #[inline] fn terms_and_joint_force_map(&self, q: &[f64; N], qd: &[f64; N], t: f64, out: &mut ::gpme::runtime::Terms<N, M>, f0: &mut [[f64; 3]; N], f1: &mut [[[f64; N]; 3]; N]) { terms_and_joint_force_map(&self.params, q, qd, t, &self.path(t), out, f0, f1) }
+                #[inline] fn terms_and_normal_force_map(&self, q: &[f64; N], qd: &[f64; N], t: f64, out: &mut ::gpme::runtime::Terms<N, M>, map: &mut ::gpme::runtime::NormalForceMap<N>) { terms_and_normal_force_map(&self.params, q, qd, t, &self.path(t), out, map) }
                 #[inline] fn sample_terms(&self, q: &[f64; N], qd: &[f64; N], t: f64, phi: &mut [f64; M], a: &mut [[f64; N]; M], phi_t: &mut [f64; M]) -> (f64, f64) {
                     let mut energy = [0.0; 2];
                     sample_terms(&self.params, q, qd, t, &self.path(t), phi, a, phi_t, &mut energy);

@@ -111,19 +111,29 @@ pub(super) fn functions(eq: &Equations, model: &Model) -> Vec<Function> {
             }
         }
     }
-    // A stage with friction needs both: one pass computes what they share (the angles' sines and
+    // A stage with friction needs the terms and the forces across the joint axes (not the axial
+    // ones, which no friction reads): one pass computes what they share (the angles' sines and
     // cosines, the links' rotations and velocities) once.
-    let both: Vec<_> = terms.iter().chain(&fm).cloned().collect();
+    let mut normal = Vec::new();
+    for i in 0..n {
+        for r in 0..2 {
+            normal.push((quote! { map.f0[#i][#r] }, format!("f{}_0[{r}]", i + 1), eq.force0[i][r]));
+            for c in 0..n {
+                normal.push((quote! { map.f1[#i][#r][#c] }, format!("f{}_1[{r}][{c}]", i + 1), eq.force1[i][r][c]));
+            }
+        }
+    }
+    let both: Vec<_> = terms.iter().chain(&normal).cloned().collect();
     // A stage solves with the projection of eq. (12), which shares the terms' work.
     if let Some(pr) = &eq.projection {
         let projected = projection(pr);
         let with_terms = terms.iter().chain(&projected).cloned().collect();
         let with_both = both.iter().chain(&projected).cloned().collect();
         fs.push(Function { name: "projected_terms".into(), outputs: with_terms });
-        fs.push(Function { name: "projected_terms_and_joint_force_map".into(), outputs: with_both });
+        fs.push(Function { name: "projected_terms_and_normal_force_map".into(), outputs: with_both });
     }
     fs.push(Function { name: "joint_force_map".into(), outputs: fm });
-    fs.push(Function { name: "terms_and_joint_force_map".into(), outputs: both });
+    fs.push(Function { name: "terms_and_normal_force_map".into(), outputs: both });
     fs
 }
 

@@ -3,9 +3,10 @@
 
 use super::super::error::FRICTION_TREND_WINDOW;
 use super::super::{finite, Settings, SimError};
-use super::{ForceMap, Resolved};
+use super::Resolved;
 use crate::gpme;
 use crate::lugre::LuGre;
+use crate::model::NormalForceMap;
 use crate::state::State;
 
 /// Iterates from the normal forces `warm` (the last stage's, which are close) until no `f_n`
@@ -15,7 +16,7 @@ use crate::state::State;
 /// declares them ([`crate::Model::split`]).
 #[inline(always)]
 pub(super) fn resolve<const N: usize>(
-    map: &ForceMap<N>,
+    map: &NormalForceMap<N>,
     s: &State<N>,
     lugre: &[LuGre; N],
     mu: &[f64; N],

@@ -1,8 +1,8 @@
 //! The friction loop. LuGre friction (eq. 7-8) is proportional to each joint's normal force
 //! `f_n`, which Newton-Euler gives from `qdd`, which eq. (12) gives from the friction: a fixed
-//! point in `f_n`. Newton-Euler is linear in `qdd`, so the caller evaluates the joint forces once
-//! per state as an affine map of `qdd` (the generated joint-force map, with the terms in one
-//! pass), and eq. (12) is factorised once per state: the fixed-point loop re-solves for new
+//! point in `f_n`. Newton-Euler is linear in `qdd`, so the caller evaluates the joint forces
+//! across the joint axes once per state as an affine map of `qdd` ([`NormalForceMap`], generated
+//! with the terms in one pass), and eq. (12) is factorised once per state: the fixed-point loop re-solves for new
 //! forces only, and Newton's method works on the solve written as an affine map of the forces.
 //!
 //! | file | what |
@@ -16,15 +16,8 @@ mod newton;
 use super::{Settings, SimError};
 use crate::gpme::Response;
 use crate::lugre::LuGre;
+use crate::model::NormalForceMap;
 use crate::state::State;
-
-/// The joint forces as an affine map of `qdd` at one state ([`crate::Model::joint_force_map`]):
-/// `force_j = f0[j] + f1[j] qdd`.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct ForceMap<const N: usize> {
-    pub f0: [[f64; 3]; N],
-    pub f1: [[[f64; N]; 3]; N],
-}
 
 /// The fixed point the loop found.
 #[derive(Clone, Copy, Debug)]
@@ -51,7 +44,7 @@ pub(super) struct Resolved<const N: usize> {
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub(super) fn resolve<const N: usize, const M: usize>(
-    map: &ForceMap<N>,
+    map: &NormalForceMap<N>,
     s: &State<N>,
     lugre: &[LuGre; N],
     mu: &[f64; N],
@@ -79,8 +72,8 @@ mod tests {
     /// A loop whose accelerations are the friction forces (`B = I`, `qdd_0 = 0`), friction
     /// `c f_n` at every joint (`lugre.force(mu, f_n) = -mu f_n`, so `mu = -c`), and reactions
     /// along x: `r_j = f0_j + f1_j qdd`.
-    fn problem<const N: usize>(f0: [f64; N], f1: [[f64; N]; N]) -> (ForceMap<N>, Response<N, 0>, [LuGre; N]) {
-        let mut map = ForceMap { f0: [[0.0; 3]; N], f1: [[[0.0; N]; 3]; N] };
+    fn problem<const N: usize>(f0: [f64; N], f1: [[f64; N]; N]) -> (NormalForceMap<N>, Response<N, 0>, [LuGre; N]) {
+        let mut map = NormalForceMap::default();
         for j in 0..N {
             (map.f0[j][0], map.f1[j][0]) = (f0[j], f1[j]);
         }

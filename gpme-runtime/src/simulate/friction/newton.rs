@@ -18,10 +18,11 @@
 //! exit waited on: BENCHMARKS.md).
 
 use super::super::{finite, Settings};
-use super::{ForceMap, Resolved};
+use super::Resolved;
 use crate::gpme::{dot, Response};
 use crate::linalg::{Lu, PIVOT_TOLERANCE};
 use crate::lugre::LuGre;
+use crate::model::NormalForceMap;
 
 /// Evaluations Newton gets before the fixed-point loop takes over: converging, it needs one or
 /// two from the warm start, the last usually followed by a certified step ([`certified`]).
@@ -32,7 +33,7 @@ const NEWTON_EVALUATIONS: usize = 6;
 /// the settings' cap, if lower) were not enough.
 #[inline(always)]
 pub(super) fn resolve<const N: usize, const M: usize>(
-    map: &ForceMap<N>,
+    map: &NormalForceMap<N>,
     lugre: &[LuGre; N],
     mu: &[f64; N],
     warm: [f64; N],
