@@ -49,14 +49,16 @@ impl Profile {
             }
             Profile::Ramp { from, to, t0, t1 } => from + (to - from) * unit(t, t0, t1),
             Profile::CosineRamp { from, to, t0, t1 } => {
-                // Outside the ramp the cosine is of 0 or pi, whose values are 1 and -1 exactly:
-                // no call (a stage evaluates each drive, long after its ramp), the same bits.
+                // `cos_pi` rather than the C library's call (4 % of the paper arm's friction
+                // stage: `math/cos_pi.rs`); outside the ramp, where a stage still evaluates the
+                // drive long after it, the cosine of 0 or pi is 1 or -1: the same bits, none of
+                // the polynomial's work.
                 let cos = if t <= t0 {
                     1.0
                 } else if t >= t1 {
                     -1.0
                 } else {
-                    crate::math::cos(PI * unit(t, t0, t1))
+                    crate::math::cos_pi(unit(t, t0, t1))
                 };
                 from + (to - from) * (1.0 - cos) / 2.0
             }
@@ -120,8 +122,11 @@ impl<const N: usize, F: Fn(f64, &[f64; N], &[f64; N], &mut [f64; N])> Forces<N> 
 mod tests {
     use super::{Profile, PI};
 
-    /// The cosine ramp without its call outside the ramp is the formula with it, bit for bit
-    /// (with `to` returned after the ramp it went red: `0.7 + (0.1 - 0.7)` is not `0.1`).
+    /// The cosine ramp is its formula with `cos(pi u)` (`math::cos_pi`) at every `t`, and its
+    /// ends exactly: `from` up to `t0` and `to` from `t1` on (the cosine of 0 and pi is 1 and
+    /// -1 exactly, and the formula gives `to` at its end only where `to - from` is exact: here
+    /// it is not, so the end is `0.7 + (0.1 - 0.7)`, as the formula says). Within 1e-15 of the
+    /// formula with the C library's cosine.
     #[test]
     fn the_cosine_ramp_is_its_formula_everywhere() {
         let (from, to, t0, t1) = (0.7, 0.1, 0.25, 0.5);
@@ -129,8 +134,11 @@ mod tests {
         for k in 0..=1000 {
             let t = f64::from(k) * 1e-3;
             let u = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
-            let formula = from + (to - from) * (1.0 - crate::math::cos(PI * u)) / 2.0;
+            let formula = from + (to - from) * (1.0 - crate::math::cos_pi(u)) / 2.0;
             assert_eq!(ramp.value(t).to_bits(), formula.to_bits(), "t = {t}");
+            let libm = from + (to - from) * (1.0 - crate::math::cos(PI * u)) / 2.0;
+            assert!((ramp.value(t) - libm).abs() < 1e-15, "t = {t}");
         }
+        assert_eq!((ramp.value(0.0), ramp.value(1.0)), (from, from + (to - from)));
     }
 }

@@ -62,7 +62,9 @@ mod imp {
 
 pub use imp::*;
 
+mod cos_pi;
 mod sin_cos_4;
+pub use cos_pi::cos_pi;
 pub use sin_cos_4::sin_cos_4;
 
 /// Both at once, for every joint angle of the generated code: libm's (fdlibm's reduction and
