@@ -36,7 +36,10 @@ pub enum Profile {
 }
 
 impl Profile {
-    #[inline]
+    /// Inlined into the stage, as [`Drive::force`] is: compiled apart, the cosine ramp's
+    /// polynomial ran outside the stage's AVX2 copy and behind a call (6 % of the paper arm's
+    /// friction stage in perf).
+    #[inline(always)]
     pub fn value(&self, t: f64) -> f64 {
         match *self {
             Profile::Constant(v) => v,
