@@ -6,8 +6,6 @@
 //! same sign, its `t_dr^(1) = 20 Nm` would act as -20 Nm on `psi1`; the study applies +20 Nm
 //! (the ellipse is symmetric, so only the direction of travel changes).
 
-use core::f64::consts::PI;
-
 /// A target as a function of time.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Profile {
@@ -123,7 +121,8 @@ impl<const N: usize, F: Fn(f64, &[f64; N], &[f64; N], &mut [f64; N])> Forces<N> 
 
 #[cfg(test)]
 mod tests {
-    use super::{Profile, PI};
+    use super::Profile;
+    use core::f64::consts::PI;
 
     /// The cosine ramp is its formula with `cos(pi u)` (`math::cos_pi`) at every `t`, and its
     /// ends exactly: `from` up to `t0` and `to` from `t1` on (the cosine of 0 and pi is 1 and
