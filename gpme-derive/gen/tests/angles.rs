@@ -4,10 +4,7 @@
 
 mod common;
 
-/// Every function of `code` (its text from one `fn` to the next).
-fn functions(code: &str) -> impl Iterator<Item = (&str, &str)> {
-    code.split(" fn ").skip(1).map(|f| (f.split(['(', '<', ' ']).next().unwrap_or_default(), f))
-}
+use common::functions;
 
 #[test]
 fn joint_angles_in_one_window_are_one_call() {

@@ -6,10 +6,7 @@
 
 mod common;
 
-/// Every function of `code` (its text from one `fn` to the next).
-fn functions(code: &str) -> impl Iterator<Item = (&str, &str)> {
-    code.split(" fn ").skip(1).map(|f| (f.split(['(', '<', ' ']).next().unwrap_or_default(), f))
-}
+use common::functions;
 
 #[test]
 fn a_stage_with_friction_gets_the_forces_across_the_joint_axes_only() {

@@ -20,3 +20,10 @@ pub fn declarations() -> Vec<(String, TokenStream)> {
     assert_eq!(out.len(), 8, "expected the eight robots of models/src/robots");
     out
 }
+
+/// Every function of an expansion's text: its name and its text from one `fn` to the next.
+// Each test file compiles this module for itself, and not every one reads functions.
+#[allow(dead_code)]
+pub fn functions(code: &str) -> impl Iterator<Item = (&str, &str)> {
+    code.split(" fn ").skip(1).map(|f| (f.split(['(', '<', ' ']).next().unwrap_or_default(), f))
+}
