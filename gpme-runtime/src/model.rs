@@ -177,8 +177,8 @@ impl Wrench {
 
 /// The joint forces' components across the joint axes (x and y of [`Wrench::force`]) as an
 /// affine map of `qdd` at one state: joint `i`'s normal force `f_n` of eq. (8) is `|f0[i] +
-/// f1[i] qdd|`. What the friction loop reads of Newton-Euler; the axial component, which no
-/// friction reads, is left out, so a generated model does not compute what only it needs.
+/// f1[i] qdd|`. What the friction loop reads of Newton-Euler: the axial component, which no
+/// friction reads, is left out, so that a stage's generated call does not compute it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NormalForceMap<const N: usize> {
     pub f0: [[f64; 2]; N],
@@ -310,7 +310,8 @@ pub trait Model<const N: usize, const M: usize>: Sync {
     fn inverse_dynamics(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], tau: &mut [f64; N]);
     /// The joint forces of [`Model::joint_wrenches`] as an affine map of `qdd`:
     /// `force_i = f0[i] + f1[i] qdd`. Newton-Euler is linear in `qdd`, so a loop that varies
-    /// only `qdd` (the friction loop) evaluates this once per state.
+    /// only `qdd` (the friction loop, through its rows across the joint axes:
+    /// [`NormalForceMap`]) evaluates this once per state.
     fn joint_force_map(&self, q: &[f64; N], qd: &[f64; N], f0: &mut [[f64; 3]; N], f1: &mut [[[f64; N]; 3]; N]);
     /// [`Model::terms`] and the [`NormalForceMap`] of [`Model::joint_force_map`] at one state,
     /// what a stage with friction needs; generated models compute both in one pass, sharing what

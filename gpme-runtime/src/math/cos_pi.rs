@@ -13,8 +13,8 @@ use super::sin_cos_4::{C1, C2, C3, C4, C5, C6, S1, S2, S3, S4, S5, S6};
 use core::f64::consts::PI;
 
 /// `cos(pi u)` for `u` in [0, 1]: within 3.9e-16 of `cos(PI * u)` (tested), 1 at 0, 0 at 1/2 and
-/// -1 at 1 exactly, and odd about 1/2 exactly (where `1 - u` is exact). Outside [0, 1] it is not the cosine (the
-/// caller clamps); NaN gives NaN.
+/// -1 at 1 exactly, and odd about 1/2 exactly (where `1 - u` is exact). Outside [0, 1] it is not
+/// the cosine (the caller clamps); NaN gives NaN.
 #[inline(always)]
 pub fn cos_pi(u: f64) -> f64 {
     let (w, sign) = if u > 0.5 { (1.0 - u, -1.0) } else { (u, 1.0) };
@@ -73,8 +73,8 @@ mod tests {
     }
 
     /// The kernels are fdlibm's, fully: on the argument `cos_pi` reduces to, within 1 ulp of the
-    /// C library's `cos` or `sin` of it, and mostly its bits (measured: 96.9 %; 85.7 % without k_cos's correction of `1 - z/2`), on a million
-    /// points of [0, 1/2].
+    /// C library's `cos` or `sin` of it, and mostly its bits (measured: 96.9 %; 85.7 % without
+    /// k_cos's correction of `1 - z/2`), on a million points of [0, 1/2].
     #[cfg(feature = "std")]
     #[test]
     fn the_kernels_keep_the_c_library_s_bits() {

@@ -2,13 +2,13 @@
 //!
 //! One generated call gives `M, h, g, A, b` and eq. (12) projected onto the model's split
 //! (`projected_terms`; with friction `projected_terms_and_normal_force_map`, which adds the
-//! normal-force map); a model that does not project gives its terms and [`gpme::project`] projects
-//! them. The projection is factorised once (or the multiplier form is used, see [`Form`]); the
-//! friction loop then works on the solve's affine response to the forces (Newton's method,
-//! [`gpme::Response`]) or re-solves for new forces (the fixed point).
-//! The warm start of that loop and scratch (the terms, the projection and the normal-force map, which
-//! every call writes in full) are all that is kept between calls, which is why this is a method
-//! of the workspace [`Simulation`] rather than a free function.
+//! normal-force map); a model that does not project gives its terms and [`gpme::project`]
+//! projects them. The projection is factorised once (or the multiplier form is used, see
+//! [`Form`]); the friction loop then works on the solve's affine response to the forces (Newton's
+//! method, [`gpme::Response`]) or re-solves for new forces (the fixed point). The warm start of
+//! that loop and scratch (the terms, the projection and the normal-force map, which every call
+//! writes in full) are all that is kept between calls, which is why this is a method of the
+//! workspace [`Simulation`] rather than a free function.
 
 use super::friction;
 use super::stabilize::baumgarte_bias;

@@ -2,8 +2,9 @@
 //! `f_n`, which Newton-Euler gives from `qdd`, which eq. (12) gives from the friction: a fixed
 //! point in `f_n`. Newton-Euler is linear in `qdd`, so the caller evaluates the joint forces
 //! across the joint axes once per state as an affine map of `qdd` ([`NormalForceMap`], generated
-//! with the terms in one pass), and eq. (12) is factorised once per state: the fixed-point loop re-solves for new
-//! forces only, and Newton's method works on the solve written as an affine map of the forces.
+//! with the terms in one pass), and eq. (12) is factorised once per state: the fixed-point loop
+//! re-solves for new forces only, and Newton's method works on the solve written as an affine map
+//! of the forces.
 //!
 //! | file | what |
 //! |---|---|
