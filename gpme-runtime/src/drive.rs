@@ -59,7 +59,7 @@ impl Profile {
                 } else if t >= t1 {
                     -1.0
                 } else {
-                    crate::math::cos_pi(unit(t, t0, t1))
+                    crate::math::cos_pi((t - t0) / (t1 - t0))
                 };
                 from + (to - from) * (1.0 - cos) / 2.0
             }

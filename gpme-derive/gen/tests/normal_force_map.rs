@@ -18,11 +18,13 @@ fn a_stage_with_friction_gets_the_forces_across_the_joint_axes_only() {
         for f in ["terms_and_normal_force_map", "projected_terms_and_normal_force_map"] {
             // The body that computes (not the dispatcher, the AVX2 copy or the trait's method,
             // which call it): one for the terms' union, one for the projection's where the model
-            // projects (as the paper arm does).
+            // projects (it then implements the trait's method; the paper arm does).
             let bodies: Vec<&str> =
                 functions(&code).filter(|(g, b)| *g == f && b.contains("map . f1 [")).map(|(_, b)| b).collect();
-            let projects = f == "terms_and_normal_force_map" || name.starts_with("paper_4link") || bodies.len() == 1;
-            assert!(bodies.len() == usize::from(projects), "{name}::{f}: {} bodies", bodies.len());
+            let projects = code.contains("fn projected_terms_and_normal_force_map (& self");
+            let expected = f == "terms_and_normal_force_map" || projects;
+            assert!(name != "paper_4link" || projects, "the paper arm projects");
+            assert_eq!(bodies.len(), usize::from(expected), "{name}::{f}: {} bodies", bodies.len());
             for body in bodies {
                 for (field, per_row) in [("f0", 1), ("f1", n)] {
                     let stores = |row: usize| -> usize {

@@ -9,7 +9,7 @@
 //! `w`, rounded once, where `cos(PI * u)` rounds `PI * u`; so near `u = 1/2`, where the cosine
 //! is small, this one keeps its relative accuracy and the C library's call does not.
 
-use super::sin_cos_4::{C1, C2, C3, C4, C5, C6, S1, S2, S3, S4, S5, S6};
+use super::sin_cos_4::{cos_tail, sin_tail, S1};
 use core::f64::consts::PI;
 
 /// `cos(pi u)` for `u` in [0, 1]: within 3.9e-16 of `cos(PI * u)` (tested), 1 at 0, 0 at 1/2 and
@@ -22,18 +22,14 @@ pub fn cos_pi(u: f64) -> f64 {
         let x = PI * w;
         // fdlibm's k_cos with no tail (x is one double).
         let z = x * x;
-        let zz = z * z;
-        let r = z * (C1 + z * C2) + (zz * z) * (C3 + z * C4) + (zz * zz * z) * (C5 + z * C6);
         let hz = 0.5 * z;
         let one_minus = 1.0 - hz;
-        one_minus + (((1.0 - one_minus) - hz) + z * r)
+        one_minus + (((1.0 - one_minus) - hz) + z * cos_tail(z))
     } else {
         let x = PI * (0.5 - w);
         // fdlibm's k_sin with no tail.
         let z = x * x;
-        let zz = z * z;
-        let r = (S2 + z * S3) + zz * (S4 + z * S5) + (zz * zz) * S6;
-        x + (x * z) * (S1 + z * r)
+        x + (x * z) * (S1 + z * sin_tail(z))
     };
     sign * value
 }

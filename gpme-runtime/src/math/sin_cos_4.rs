@@ -18,19 +18,19 @@
 /// libm's `rem_pio2`: pi/2 to 85 bits in two parts (its constants' bits).
 const PIO2_1: f64 = f64::from_bits(0x3ff921fb_54400000);
 const PIO2_1T: f64 = f64::from_bits(0x3dd0b461_1a626331);
-/// libm's `k_sin` and `k_cos` (fdlibm's); [`super::cos_pi`] evaluates them too.
+/// libm's `k_sin` and `k_cos` (fdlibm's).
 pub(super) const S1: f64 = f64::from_bits(0xbfc55555_55555549);
-pub(super) const S2: f64 = f64::from_bits(0x3f811111_1110f8a6);
-pub(super) const S3: f64 = f64::from_bits(0xbf2a01a0_19c161d5);
-pub(super) const S4: f64 = f64::from_bits(0x3ec71de3_57b1fe7d);
-pub(super) const S5: f64 = f64::from_bits(0xbe5ae5e6_8a2b9ceb);
-pub(super) const S6: f64 = f64::from_bits(0x3de5d93a_5acfd57c);
-pub(super) const C1: f64 = f64::from_bits(0x3fa55555_5555554c);
-pub(super) const C2: f64 = f64::from_bits(0xbf56c16c_16c15177);
-pub(super) const C3: f64 = f64::from_bits(0x3efa01a0_19cb1590);
-pub(super) const C4: f64 = f64::from_bits(0xbe927e4f_809c52ad);
-pub(super) const C5: f64 = f64::from_bits(0x3e21ee9e_bdb4b1c4);
-pub(super) const C6: f64 = f64::from_bits(0xbda8fae9_be8838d4);
+const S2: f64 = f64::from_bits(0x3f811111_1110f8a6);
+const S3: f64 = f64::from_bits(0xbf2a01a0_19c161d5);
+const S4: f64 = f64::from_bits(0x3ec71de3_57b1fe7d);
+const S5: f64 = f64::from_bits(0xbe5ae5e6_8a2b9ceb);
+const S6: f64 = f64::from_bits(0x3de5d93a_5acfd57c);
+const C1: f64 = f64::from_bits(0x3fa55555_5555554c);
+const C2: f64 = f64::from_bits(0xbf56c16c_16c15177);
+const C3: f64 = f64::from_bits(0x3efa01a0_19cb1590);
+const C4: f64 = f64::from_bits(0xbe927e4f_809c52ad);
+const C5: f64 = f64::from_bits(0x3e21ee9e_bdb4b1c4);
+const C6: f64 = f64::from_bits(0xbda8fae9_be8838d4);
 
 /// The least `|x|` whose high word (libm's thresholds are on it) is above `w`.
 const fn above(w: u64) -> f64 {
@@ -81,11 +81,10 @@ fn lanes(x: &[f64; 4], used: [bool; 4]) -> ([f64; 4], [f64; 4]) {
         let inside = a < above(0x401c463b);
         other |= used[i] & (!inside | (m[0] & (y0.abs() < 1.0 / 16384.0)));
         let z = y0 * y0;
-        let zz = z * z;
         let v = z * y0;
-        let rs = (S2 + z * S3) + zz * (S4 + z * S5) + (zz * zz) * S6;
+        let rs = sin_tail(z);
         let sin = y0 + ((v * S1 + y1) + ((v * z) * rs - (0.5 * z) * y1));
-        let rc = z * (C1 + z * C2) + (zz * z) * (C3 + z * C4) + (zz * zz * z) * (C5 + z * C6);
+        let rc = cos_tail(z);
         let hz = 0.5 * z;
         let w = 1.0 - hz;
         let cos = w + (((1.0 - w) - hz) + (z * rc - y0 * y1));
@@ -102,6 +101,21 @@ fn lanes(x: &[f64; 4], used: [bool; 4]) -> ([f64; 4], [f64; 4]) {
         return libm_lanes(x, used, s, c);
     }
     (s, c)
+}
+
+/// k_sin's polynomial past its `S1` term, in `z = x^2`, in Estrin's order (see [`lanes`]);
+/// [`super::cos_pi`] evaluates it too.
+#[inline(always)]
+pub(super) fn sin_tail(z: f64) -> f64 {
+    let zz = z * z;
+    (S2 + z * S3) + zz * (S4 + z * S5) + (zz * zz) * S6
+}
+
+/// k_cos's polynomial `r` (`cos x = 1 - z/2 + z r`), in Estrin's order.
+#[inline(always)]
+pub(super) fn cos_tail(z: f64) -> f64 {
+    let zz = z * z;
+    z * (C1 + z * C2) + (zz * z) * (C3 + z * C4) + (zz * zz * z) * (C5 + z * C6)
 }
 
 /// The lanes one round does not reduce accurately enough: libm's call for each used one.
